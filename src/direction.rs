@@ -1,6 +1,6 @@
 //! Validated unit directions.
 
-use crate::{DefaultMath, Error, Math, Real};
+use crate::{Error, Math, Real};
 
 /// A unit vector `(x, y, z)` on the sphere.
 ///
@@ -38,13 +38,11 @@ impl<T: Real> Direction<T> {
         z: T::ONE,
     };
 
-    /// Normalise `(x, y, z)` with the [`DefaultMath`] backend. See [`Direction::new_with`].
+    /// Normalise `(x, y, z)` with the type's default backend ([`Real::DefaultMath`]). See
+    /// [`Direction::new_with`].
     #[inline]
-    pub fn new(x: T, y: T, z: T) -> Result<Self, Error>
-    where
-        DefaultMath: Math<T>,
-    {
-        Self::new_with::<DefaultMath>(x, y, z)
+    pub fn new(x: T, y: T, z: T) -> Result<Self, Error> {
+        Self::new_with::<T::DefaultMath>(x, y, z)
     }
 
     /// Normalise `(x, y, z)` with backend `M`.
@@ -86,14 +84,11 @@ impl<T: Real> Direction<T> {
         Self { x, y, z }
     }
 
-    /// From spherical angles (θ polar from `+z`, φ azimuth from `+x`), with the
-    /// [`DefaultMath`] backend.
+    /// From spherical angles (θ polar from `+z`, φ azimuth from `+x`), with the type's default
+    /// backend.
     #[inline]
-    pub fn from_angles(theta: T, phi: T) -> Result<Self, Error>
-    where
-        DefaultMath: Math<T>,
-    {
-        Self::from_angles_with::<DefaultMath>(theta, phi)
+    pub fn from_angles(theta: T, phi: T) -> Result<Self, Error> {
+        Self::from_angles_with::<T::DefaultMath>(theta, phi)
     }
 
     /// From spherical angles with backend `M`: `(sin θ cos φ, sin θ sin φ, cos θ)`, renormalised
@@ -159,10 +154,7 @@ impl<T: Real> core::ops::Neg for Direction<T> {
     }
 }
 
-impl<T: Real> TryFrom<[T; 3]> for Direction<T>
-where
-    DefaultMath: Math<T>,
-{
+impl<T: Real> TryFrom<[T; 3]> for Direction<T> {
     type Error = Error;
     fn try_from(v: [T; 3]) -> Result<Self, Error> {
         Self::new(v[0], v[1], v[2])

@@ -6,8 +6,10 @@ use crate::{recurrence, Direction, Real, Sh};
 /// Write every `Y_lm(d)`, `l ≤ L`, into `out` (`N = (L+1)²`, index `l(l+1)+m`).
 ///
 /// Cartesian and trigonometry-free: `Y_l^{±m}(d) = Q̄_l^m(z)·(Re, Im)(x + i y)^m` with the fully
-/// normalised recurrence of the crate docs. `L ≤ 8` runs generated straight-line code;
-/// larger `L` the same recurrence as a loop over a compile-time table. Values at the poles are
+/// normalised recurrence of the crate docs. `L ≤ 8` runs generated straight-line code, each
+/// polynomial written homogeneously in `z²` and `ρ² = x² + y²` (no cancellation near the poles,
+/// and a rounding of `|d|` only scales `Y_lm` by `(1+δ)^l`); larger `L` run the recurrence as
+/// a loop over a table computed at compile time for that `L`. Values at the poles are
 /// exact zeros for every `m ≠ 0`.
 ///
 /// Accuracy (tested against an independent 60-digit reference at the exact input): at most
@@ -49,17 +51,5 @@ impl<T: Real, const N: usize> Sh<T, N> {
     #[inline]
     pub fn eval(&self, d: Direction<T>) -> T {
         Self::basis(d).dot(self)
-    }
-}
-
-impl<const N: usize> Sh<f32, N> {
-    /// The `f32` basis computed in `f64` and rounded once: every value within half an `f32`
-    /// ulp of the `f64` result (which is itself within `2e-13` for `L ≤ 32`) of the basis at
-    /// the given `f32` components. Costs an `f64` evaluation (soft-float on FPU-less and
-    /// single-precision-FPU targets).
-    #[inline]
-    pub fn basis_precise(d: Direction<f32>) -> Self {
-        let d64 = Direction::new_unchecked(d.x() as f64, d.y() as f64, d.z() as f64);
-        Sh::<f64, N>::basis(d64).cast()
     }
 }

@@ -154,8 +154,8 @@ impl<const NEWTON: u32> Math<f32> for Micromath<NEWTON> {
     }
     #[inline]
     fn sin_cos(x: f32) -> (f32, f32) {
-        let v = micromath::F32(x);
-        (v.sin().0, v.cos().0)
+        let (s, c) = micromath::F32(x).sin_cos();
+        (s.0, c.0)
     }
     #[inline]
     fn atan2(y: f32, x: f32) -> f32 {
@@ -163,7 +163,8 @@ impl<const NEWTON: u32> Math<f32> for Micromath<NEWTON> {
     }
     #[inline]
     fn acos(x: f32) -> f32 {
-        micromath::F32(x).acos().0
+        // `F32::acos` is crate-private; the trait function, called by path, is the same code.
+        <f32 as micromath::F32Ext>::acos(x)
     }
     #[inline]
     fn exp(x: f32) -> f32 {
@@ -204,12 +205,14 @@ impl<const NEWTON: u32> Math<f64> for Micromath<NEWTON> {
     }
 }
 
-/// The backend used by the shorthand APIs: [`Libm`] when the `libm` feature is on, otherwise
-/// [`Micromath`] with its default two Newton steps.
+/// The `f32` backend used by the shorthand APIs: [`Libm`] when the `libm` feature is on,
+/// otherwise [`Micromath`] with its default two Newton steps. Generic code names it
+/// [`Real::DefaultMath`](crate::Real::DefaultMath).
 #[cfg(feature = "libm")]
 pub type DefaultMath = Libm;
-/// The backend used by the shorthand APIs: [`Libm`] when the `libm` feature is on, otherwise
-/// [`Micromath`] with its default two Newton steps.
+/// The `f32` backend used by the shorthand APIs: [`Libm`] when the `libm` feature is on,
+/// otherwise [`Micromath`] with its default two Newton steps. Generic code names it
+/// [`Real::DefaultMath`](crate::Real::DefaultMath).
 #[cfg(all(feature = "micromath", not(feature = "libm")))]
 pub type DefaultMath = Micromath;
 

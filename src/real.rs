@@ -1,4 +1,4 @@
-//! The scalar types the kernel is generic over: `f32` and `f64`.
+//! The scalar types the kernel is generic over: `f32` and `f64` (`f64` with the `libm` feature).
 //!
 //! [`Real`] carries only what `core` offers without a math library (arithmetic, comparisons,
 //! bit manipulation). Anything that needs `sqrt`, trigonometry or `exp` goes through a
@@ -66,6 +66,10 @@ pub trait Real:
     const MANTISSA_DIGITS: u32;
     /// A short name for reports: `"f32"` or `"f64"`.
     const NAME: &'static str;
+    /// The backend the shorthand APIs use for this type: [`Libm`](crate::Libm) when the `libm`
+    /// feature is on; for `f32` with only `micromath`, [`Micromath`](crate::Micromath).
+    /// (`f64` always uses libm, so `f64` is a `Real` only with the `libm` feature.)
+    type DefaultMath: crate::Math<Self>;
 
     /// Round an `f64` to this type (round to nearest).
     fn from_f64(x: f64) -> Self;
@@ -106,8 +110,9 @@ macro_rules! choose {
 }
 
 macro_rules! impl_real {
-    ($t:ident, $bits:ty, $mant:expr, $max_l:expr, $bias:expr, $min_exp:expr, $pick:ident) => {
+    ($t:ident, $dm:ty, $bits:ty, $mant:expr, $max_l:expr, $bias:expr, $min_exp:expr, $pick:ident) => {
         impl Real for $t {
+            type DefaultMath = $dm;
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
             const TWO: Self = 2.0;
@@ -191,8 +196,9 @@ macro_rules! impl_real {
     };
 }
 
-impl_real!(f32, u32, 24, 64, 127, -126, first);
-impl_real!(f64, u64, 53, 64, 1023, -1022, second);
+impl_real!(f32, crate::DefaultMath, u32, 24, 64, 127, -126, first);
+#[cfg(feature = "libm")]
+impl_real!(f64, crate::Libm, u64, 53, 64, 1023, -1022, second);
 
 #[cfg(test)]
 mod tests {

@@ -3,7 +3,7 @@
 
 use core::ops::{Add, AddAssign, Index, IndexMut, Mul, MulAssign, Neg, Sub, SubAssign};
 
-use crate::{DefaultMath, Math, Real};
+use crate::{Math, Real};
 
 /// The number of coefficients of a band limit: `(L+1)²`.
 ///
@@ -171,13 +171,10 @@ impl<T: Real, const N: usize> Sh<T, N> {
         M::sqrt(self.norm_squared())
     }
 
-    /// `‖f‖` with the [`DefaultMath`] backend.
+    /// `‖f‖` with the type's default backend.
     #[inline]
-    pub fn norm(&self) -> T
-    where
-        DefaultMath: Math<T>,
-    {
-        self.norm_with::<DefaultMath>()
+    pub fn norm(&self) -> T {
+        self.norm_with::<T::DefaultMath>()
     }
 
     /// The energy of band `l`, `Σ_m a_lm²` (zero for `l > L`). The energies of all bands sum to

@@ -36,7 +36,7 @@ impl Dd {
     }
     /// π to double-double precision.
     pub const PI: Dd = Dd {
-        hi: 3.141_592_653_589_793,
+        hi: std::f64::consts::PI,
         lo: 1.224_646_799_147_353_2e-16,
     };
 
