@@ -60,7 +60,7 @@
 //! Everything is generic over `T: `[`Real`] (`f32`, `f64`). The few functions that need
 //! transcendental math (normalising a direction, angles, lights, windows) take a backend
 //! `M: `[`Math<T>`] at the type level: [`Libm`] (accurate, feature `libm`, default) or
-//! [`Micromath<NEWTON>`](Micromath) (fast approximate, feature `micromath`). Both can be enabled
+//! `Micromath<NEWTON>` (fast approximate, feature `micromath`). Both can be enabled
 //! and compared in one binary; the shorthand APIs use [`DefaultMath`]. `f64` always uses libm.
 //!
 //! | | `f32` | `f64` |
@@ -80,7 +80,7 @@
 //! ## Features
 //!
 //! * `libm` (default): the [`Libm`] backend; required for `f64`.
-//! * `micromath`: the [`Micromath`] backend.
+//! * `micromath`: the `Micromath` backend.
 //! * `defmt`: `defmt::Format` for every public type.
 #![no_std]
 #![forbid(unsafe_code)]

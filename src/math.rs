@@ -8,7 +8,7 @@
 //! | backend | feature | precision | types |
 //! |---|---|---|---|
 //! | [`Libm`] | `libm` (default) | correctly rounded `sqrt`, ≤ 1 ulp elsewhere | `f32`, `f64` |
-//! | [`Micromath<NEWTON>`](Micromath) | `micromath` | `sqrt`/`inv_sqrt`: about 5 % raw, each Newton step squares the error; `sin`/`cos` ≈ 2e-3 | `f32` (its `f64` delegates to libm) |
+//! | `Micromath<NEWTON>` | `micromath` | `sqrt`/`inv_sqrt`: about 5 % raw, each Newton step squares the error; `sin`/`cos` ≈ 2e-3 | `f32` (its `f64` delegates to libm) |
 //!
 //! Both can be enabled at once and used side by side in one binary: every function that needs
 //! a backend takes it as a type parameter `M: Math<T>`, with [`DefaultMath`] (libm when enabled)
@@ -154,6 +154,18 @@ impl<const NEWTON: u32> Math<f32> for Micromath<NEWTON> {
     }
     #[inline]
     fn sin_cos(x: f32) -> (f32, f32) {
+        // micromath reduces x/2π with `t − (0.25 + floor(t + 0.25))`: once the ulp of t passes
+        // 0.25 (|x| ≳ 2^21·2π ≈ 1.3e7) the 0.25 is lost and both results collapse to 0 (so a
+        // direction from angles became a zero vector), and once `floor`'s `as i32` saturates
+        // (|x| ≳ 1.3e10) they leave [−1, 1] and reach ±inf/NaN. Reducing to one turn first
+        // with micromath's exact `fract` of the same x/2π changes nothing else: that rounding
+        // is micromath's own, and at |x| ≥ 1e6 the f32 angle is itself uncertain by ≥ 0.03 rad.
+        let x = if x.abs() >= 1.0e6 {
+            micromath::F32(x * (0.5 / core::f32::consts::PI)).fract().0
+                * (2.0 * core::f32::consts::PI)
+        } else {
+            x
+        };
         let (s, c) = micromath::F32(x).sin_cos();
         (s.0, c.0)
     }
@@ -206,12 +218,12 @@ impl<const NEWTON: u32> Math<f64> for Micromath<NEWTON> {
 }
 
 /// The `f32` backend used by the shorthand APIs: [`Libm`] when the `libm` feature is on,
-/// otherwise [`Micromath`] with its default two Newton steps. Generic code names it
+/// otherwise `Micromath` with its default two Newton steps. Generic code names it
 /// [`Real::DefaultMath`](crate::Real::DefaultMath).
 #[cfg(feature = "libm")]
 pub type DefaultMath = Libm;
 /// The `f32` backend used by the shorthand APIs: [`Libm`] when the `libm` feature is on,
-/// otherwise [`Micromath`] with its default two Newton steps. Generic code names it
+/// otherwise `Micromath` with its default two Newton steps. Generic code names it
 /// [`Real::DefaultMath`](crate::Real::DefaultMath).
 #[cfg(all(feature = "micromath", not(feature = "libm")))]
 pub type DefaultMath = Micromath;

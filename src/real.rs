@@ -66,8 +66,8 @@ pub trait Real:
     const MANTISSA_DIGITS: u32;
     /// A short name for reports: `"f32"` or `"f64"`.
     const NAME: &'static str;
-    /// The backend the shorthand APIs use for this type: [`Libm`](crate::Libm) when the `libm`
-    /// feature is on; for `f32` with only `micromath`, [`Micromath`](crate::Micromath).
+    /// The backend the shorthand APIs use for this type: `Libm` when the `libm`
+    /// feature is on; for `f32` with only `micromath`, `Micromath`.
     /// (`f64` always uses libm, so `f64` is a `Real` only with the `libm` feature.)
     type DefaultMath: crate::Math<Self>;
 
