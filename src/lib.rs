@@ -86,25 +86,33 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod advisor;
 pub mod complex;
 mod convention;
 mod direction;
 mod error;
 mod eval;
 mod generated;
+pub mod light;
 mod math;
+pub mod project;
 mod real;
 mod recurrence;
 mod sh;
+pub mod window;
+pub mod zonal;
 
 pub use complex::{Complex, ComplexSh};
 pub use direction::Direction;
 pub use error::Error;
 pub use eval::basis_into;
+pub use light::{Light, LightSet};
 #[cfg(feature = "libm")]
 pub use math::Libm;
 #[cfg(feature = "micromath")]
 pub use math::Micromath;
 pub use math::{DefaultMath, Math};
+pub use project::{Accumulator, CubeLayout, CubeMap, Summation};
 pub use real::Real;
 pub use sh::{band_limit, coeff_count, index, Bands, BandsMut, Sh};
+pub use zonal::Zonal;
