@@ -140,9 +140,10 @@ impl<T: Real, const N: usize> ComplexSh<T, N> {
             for m in 1..=l {
                 let (p, n) = (self.coeffs[c + m], self.coeffs[c - m]);
                 let p = if m % 2 == 1 { -p } else { p };
-                // a_{l,m} = Re(±c_m + c_−m)/√2 ; a_{l,−m} = Re(i(±c_m − c_−m))/√2 = −Im(±c_m − c_−m)/√2
-                out.coeffs[c + m] = (p.re + n.re) * h;
-                out.coeffs[c - m] = (n.im - p.im) * h;
+                // a_{l,m} = Re(±c_m + c_−m)/√2 ; a_{l,−m} = Re(i(±c_m − c_−m))/√2 = −Im(±c_m − c_−m)/√2.
+                // Scale before adding: the sum of two values near T::MAX would overflow.
+                out.coeffs[c + m] = p.re * h + n.re * h;
+                out.coeffs[c - m] = n.im * h - p.im * h;
             }
         }
         out

@@ -76,9 +76,12 @@ impl<T: Real> Direction<T> {
     /// Wrap components already known to be of unit length, without any check.
     ///
     /// This is the fast path for data that is unit by construction (normals from a mesh,
-    /// rotated unit vectors). Passing a non-unit vector is not undefined behaviour, but the
-    /// results are then those of the polynomials at that point: `Y_lm` scales like `|v|^l`.
-    /// NaN or infinite components propagate NaN into every result computed from it.
+    /// rotated unit vectors). Passing a non-unit vector is not undefined behaviour and never
+    /// panics, but the results are then those of the evaluation polynomials at that point: for
+    /// `L ≤ 8` (homogeneous forms) `Y_lm` scales like `|v|^l` and overflows to ±inf once that
+    /// does; for `L > 8` the recurrence is not homogeneous and the values are not a rescaling.
+    /// A NaN or infinite component gives NaN or ±inf in every value that depends on it (not in
+    /// `Y_00`, a constant, nor — for `L > 8` — in the `Y_l0`, which depend on `z` only).
     #[inline(always)]
     pub const fn new_unchecked(x: T, y: T, z: T) -> Self {
         Self { x, y, z }

@@ -27,6 +27,32 @@
 //! # Ok::<(), shkernel::Error>(())
 //! ```
 //!
+//! Projection, lighting and rotation build on the same types:
+//!
+//! ```
+//! use shkernel::{coeff_count, Direction, Light, Rotation, Sh};
+//!
+//! const N: usize = coeff_count(2);
+//! let sun = Direction::new(0.0f32, 0.0, 1.0)?;
+//! // A directional light of unit intensity, projected in closed form (one channel).
+//! let [radiance] = Light::directional(sun, [1.0])?.project::<N>();
+//! // Irradiance by Funk–Hecke with the clamped-cosine kernel (Ramamoorthi–Hanrahan).
+//! let e = radiance.irradiance();
+//! assert!((e.eval(sun) - 1.0).abs() < 0.07); // exact max(n·d, 0) is 1; L = 2 rings by 1/16
+//! // Rotate the lighting a quarter turn about +x: the lobe moves from +z to R·(+z) = −y.
+//! let r = Rotation::from_axis_angle(Direction::X, core::f32::consts::FRAC_PI_2)?;
+//! let moved = r.rotate(&radiance);
+//! let to = r.apply(sun);
+//! assert!((moved.eval(to) - radiance.eval(sun)).abs() < 1e-5);
+//! # Ok::<(), shkernel::Error>(())
+//! ```
+//!
+//! Modules: [`project`] (the streaming [`Accumulator`], sample sets, the exact Gauss–Legendre
+//! rule, cube maps, lat-long maps, least squares), [`light`], [`zonal`] (zonal harmonics,
+//! convolution, irradiance), [`window`] (deringing), [`advisor`] (`const fn` band choice),
+//! [`rotation`] (the sampling `A⁻¹` method and the Ivanic–Ruedenberg recurrence), [`batch`]
+//! (many directions per step), [`complex`].
+//!
 //! ## Convention
 //!
 //! Orthonormal real SH **without** the Condon–Shortley phase, as in Wikipedia's table of real
@@ -82,22 +108,28 @@
 //! * `libm` (default): the [`Libm`] backend; required for `f64`.
 //! * `micromath`: the `Micromath` backend.
 //! * `defmt`: `defmt::Format` for every public type.
+//! * `glam`, `mint`, `bytemuck`, `serde`: interop with engines, GPU uploads and serialisation
+//!   (directions, rotations, coefficient arrays; `GpuShRgb`, under `bytemuck`, documents the
+//!   std140/std430 layout of an RGB set).
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod advisor;
+pub mod batch;
 pub mod complex;
 mod convention;
 mod direction;
 mod error;
 mod eval;
 mod generated;
+mod interop;
 pub mod light;
 mod math;
 pub mod project;
 mod real;
 mod recurrence;
+pub mod rotation;
 mod sh;
 pub mod window;
 pub mod zonal;
@@ -106,6 +138,8 @@ pub use complex::{Complex, ComplexSh};
 pub use direction::Direction;
 pub use error::Error;
 pub use eval::basis_into;
+#[cfg(feature = "bytemuck")]
+pub use interop::gpu::GpuShRgb;
 pub use light::{Light, LightSet};
 #[cfg(feature = "libm")]
 pub use math::Libm;
@@ -114,5 +148,6 @@ pub use math::Micromath;
 pub use math::{DefaultMath, Math};
 pub use project::{Accumulator, CubeLayout, CubeMap, Summation};
 pub use real::Real;
+pub use rotation::{Rotation, ShRotation};
 pub use sh::{band_limit, coeff_count, index, Bands, BandsMut, Sh};
 pub use zonal::Zonal;

@@ -15,6 +15,8 @@
 //! correctly rounded to `f64` (computed with exact integer arithmetic by [`sqrt_ratio`]) and,
 //! for `f32`, rounded again from that.
 
+use core::array::from_fn as lanes;
+
 use crate::sh::index;
 use crate::Real;
 
@@ -128,41 +130,77 @@ const fn narrow<const N: usize>(t: &[f64; N]) -> [f32; N] {
 
 /// All `Y_lm`, `l ≤ L`, at the unit vector `(x, y, z)` into `out` (`N = (L+1)²`), by the
 /// recurrence above. `O(N)` multiply-adds, no division, no square root.
+///
+/// Panic-free by construction: every table read and output write goes through `get` /
+/// `get_mut` (the optimiser cannot prove the quadratic indices `l(l+1) ± m` below `N`, so plain
+/// indexing would leave a bounds-check panic in the binary; examples/nopanic proves at link time
+/// that none is left). Every index is in range, so the `None` arms are never taken.
 #[inline]
 pub(crate) fn basis<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
+    basis_lanes::<T, N, 1>([x], [y], [z], |i, [v]| {
+        if let Some(o) = out.get_mut(i) {
+            *o = v;
+        }
+    });
+}
+
+/// The recurrence on `W` directions at once, lane `j` of every array being direction `j`:
+/// calls `emit(i, Y_i)` once for every coefficient index `i < N`, with `Y_i` at all `W` lanes
+/// (column by column, `m = 0, 1, …`, so not in index order).
+///
+/// Every lane runs exactly the arithmetic of [`basis`] (which is this with `W = 1`), so results
+/// are bit-identical per direction whatever `W`; a `W > 1` turns each step into an operation on
+/// `W` adjacent values, which the compiler maps to SIMD lanes, while the table factors are read
+/// once per `W` directions.
+#[inline(always)]
+pub(crate) fn basis_lanes<T: Real, const N: usize, const W: usize>(
+    x: [T; W],
+    y: [T; W],
+    z: [T; W],
+    mut emit: impl FnMut(usize, [T; W]),
+) {
     let ta = T::pick(const { &Table::<N>::A_F32 }, const { &Table::<N>::A_F64 });
     let tb = T::pick(const { &Table::<N>::B_F32 }, const { &Table::<N>::B_F64 });
     let lmax = N.isqrt() - 1;
-    let (mut c, mut s) = (T::ONE, T::ZERO);
+    let (mut c, mut s) = ([T::ONE; W], [T::ZERO; W]);
     let mut qmm = T::ONE;
     let mut m = 0;
     while m <= lmax {
-        qmm *= ta[index(m, m as isize)];
-        if m > 0 {
-            (c, s) = (x * c - y * s, x * s + y * c);
-        }
-        let mut put = |l: usize, q: T| {
-            if m == 0 {
-                out[index(l, 0)] = q;
-            } else {
-                out[index(l, m as isize)] = q * c;
-                out[index(l, -(m as isize))] = q * s;
-            }
+        let Some(&d) = ta.get(index(m, m as isize)) else {
+            break;
         };
-        put(m, qmm);
-        if m < lmax {
-            let mut q2 = qmm;
-            let mut q1 = ta[index(m + 1, m as isize)] * z * qmm;
-            put(m + 1, q1);
-            let mut l = m + 2;
-            while l <= lmax {
-                let i = index(l, m as isize);
-                let (a, b) = (ta[i], tb[i]);
-                let q = a * z * q1 - b * q2;
-                put(l, q);
+        qmm *= d;
+        if m > 0 {
+            (c, s) = (
+                lanes(|j| x[j] * c[j] - y[j] * s[j]),
+                lanes(|j| x[j] * s[j] + y[j] * c[j]),
+            );
+        }
+        // One uniform step from the diagonal down: with `Q̄_{m−1}^m = 0` and the table's
+        // `b_{m+1,m} = 0`, `a z Q̄_{l−1} − b Q̄_{l−2}` is also the `l = m + 1` seed
+        // (`√(2m+3)·z·Q̄_m^m`, the subtraction of an exact zero changes no bit), so there is a
+        // single emitting site per column.
+        let (mut q2, mut q1) = ([T::ZERO; W], [qmm; W]);
+        let mut l = m;
+        while l <= lmax {
+            let i = index(l, m as isize);
+            let q = if l == m {
+                q1
+            } else {
+                let (Some(&a), Some(&b)) = (ta.get(i), tb.get(i)) else {
+                    break;
+                };
+                let q = lanes(|j| a * z[j] * q1[j] - b * q2[j]);
                 (q2, q1) = (q1, q);
-                l += 1;
+                q
+            };
+            if m == 0 {
+                emit(i, q);
+            } else {
+                emit(i, lanes(|j| q[j] * c[j]));
+                emit(index(l, -(m as isize)), lanes(|j| q[j] * s[j]));
             }
+            l += 1;
         }
         m += 1;
     }

@@ -54,6 +54,7 @@ pub const fn index(l: usize, m: isize) -> usize {
 /// space (`+`, `−`, scalar `*`), with the L2 inner product of the functions it represents
 /// ([`Sh::dot`]: `⟨f, g⟩ = ∫ f g dω = Σ a_i b_i` by orthonormality).
 #[derive(Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "bytemuck", derive(bytemuck::Pod, bytemuck::Zeroable))]
 #[repr(transparent)]
 pub struct Sh<T, const N: usize> {
     /// The coefficients `a_i`, `i = l(l+1) + m`.
@@ -373,6 +374,7 @@ impl<T: Real, const N: usize> Neg for Sh<T, N> {
 
 /// Iterator over the bands of an [`Sh`], yielding `(l, band)`.
 #[derive(Clone, Debug)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Bands<'a, T> {
     rest: &'a [T],
     l: usize,
@@ -395,6 +397,7 @@ impl<'a, T> Iterator for Bands<'a, T> {
 
 /// Iterator over the bands of an [`Sh`], mutably, yielding `(l, band)`.
 #[derive(Debug)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct BandsMut<'a, T> {
     rest: &'a mut [T],
     l: usize,

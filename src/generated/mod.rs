@@ -2,3 +2,5 @@
 //! Generated text is compared byte for byte with the generator's output: keep rustfmt off it.
 #[rustfmt::skip]
 pub(crate) mod eval;
+#[rustfmt::skip]
+pub(crate) mod rotation;

@@ -81,9 +81,30 @@ pub struct Accumulator<T, const N: usize, const C: usize = 1> {
     total: [Sh<T, N>; C],
     total_comp: [Sh<T, N>; C],
     weight: [T; 4],
+    // Σ_k w_k · max(1, max_c |v_k[c]|) over the samples added through the checked entry
+    // points: it bounds the weight sum and, times max |Y_lm|, every partial sum, so they refuse
+    // a sample that could make any of them overflow.
+    magnitude: T,
     in_block: usize,
     count: usize,
     summation: Summation,
+}
+
+/// A bound on `|Y_lm|` for every supported band (`√((2l+1)/4π) ≤ 3.21` for `l ≤ 64`), with
+/// room for a sum and its compensation term: `magnitude · HEADROOM` finite means no
+/// accumulated value can overflow.
+const HEADROOM: f64 = 8.0;
+
+/// The running magnitude after one more validated sample, or `OutOfDomain` if it would leave
+/// no headroom below overflow.
+#[inline(always)]
+fn headroom<T: Real, const C: usize>(magnitude: T, value: &[T; C], weight: T) -> Result<T, Error> {
+    let m = magnitude + weight * value.iter().fold(T::ONE, |a, v| a.max(v.abs()));
+    if (m * T::from_f64(HEADROOM)).is_finite() {
+        Ok(m)
+    } else {
+        Err(Error::OutOfDomain)
+    }
 }
 
 /// Samples per block of the compensated mode: small enough that a block's compensation stays
@@ -114,6 +135,7 @@ impl<T: Real, const N: usize, const C: usize> Accumulator<T, N, C> {
             total: [Sh::zero(); C],
             total_comp: [Sh::zero(); C],
             weight: [T::ZERO; 4],
+            magnitude: T::ZERO,
             in_block: 0,
             count: 0,
             summation,
@@ -130,10 +152,12 @@ impl<T: Real, const N: usize, const C: usize> Accumulator<T, N, C> {
     ///
     /// # Errors
     /// [`Error::NonFinite`] for a NaN or infinite value or weight, [`Error::OutOfDomain`] for a
-    /// negative weight; the accumulator is then unchanged.
+    /// negative weight, or for a sample so large that a coefficient sum could overflow (finite
+    /// input near `T::MAX`); the accumulator is then unchanged.
     #[inline]
     pub fn add(&mut self, d: Direction<T>, value: [T; C], weight: T) -> Result<(), Error> {
         validate(&value, weight)?;
+        self.magnitude = headroom(self.magnitude, &value, weight)?;
         self.add_unchecked(d, value, weight);
         Ok(())
     }
@@ -145,6 +169,9 @@ impl<T: Real, const N: usize, const C: usize> Accumulator<T, N, C> {
     /// added, so on error the accumulator is unchanged.
     pub fn add_slice(&mut self, samples: &[Sample<T, C>]) -> Result<(), Error> {
         samples.iter().try_for_each(Sample::validate)?;
+        self.magnitude = samples
+            .iter()
+            .try_fold(self.magnitude, |m, s| headroom(m, &s.value, s.weight))?;
         for s in samples {
             self.add_unchecked(s.dir, s.value, s.weight);
         }
@@ -153,7 +180,8 @@ impl<T: Real, const N: usize, const C: usize> Accumulator<T, N, C> {
 
     /// Add one sample without checking it: the fast path for trusted data. A NaN or infinite
     /// value or weight makes the affected sums NaN or infinite (IEEE propagation); nothing
-    /// panics.
+    /// panics. Unchecked samples are not counted in the overflow headroom of the checked entry
+    /// points.
     #[inline]
     pub fn add_unchecked(&mut self, d: Direction<T>, value: [T; C], weight: T) {
         let y = Sh::<T, N>::basis(d);
@@ -228,6 +256,7 @@ impl<T: Real, const N: usize, const C: usize> Accumulator<T, N, C> {
         o.fold_block();
         self.fold_block();
         self.count += o.count;
+        self.magnitude += o.magnitude;
         let [.., tw, twc] = &mut self.weight;
         neumaier(tw, twc, o.weight[2] + o.weight[0]);
         neumaier(tw, twc, o.weight[3] + o.weight[1]);
@@ -271,16 +300,23 @@ impl<T: Real, const N: usize, const C: usize> Accumulator<T, N, C> {
     /// samples of a uniform density, unnormalised pixel weights) into a projection.
     ///
     /// # Errors
-    /// [`Error::OutOfDomain`] if the weights sum to zero (nothing was added).
+    /// [`Error::OutOfDomain`] if the weights sum to zero (nothing was added) or the rescaled
+    /// coefficients would not be finite (a subnormal `Σ w` against large sums).
     pub fn finish_normalized(&self) -> Result<[Sh<T, N>; C], Error> {
         let w = self.weight_sum();
         if w <= T::ZERO {
             return Err(Error::OutOfDomain);
         }
-        let scale = T::from_f64(4.0 * core::f64::consts::PI) / w;
+        // Divide first: 4π/Σw overflows for a subnormal Σw even when every a/Σw is moderate.
+        let four_pi = T::from_f64(4.0 * core::f64::consts::PI);
         let mut out = self.finish();
         for o in out.iter_mut() {
-            *o *= scale;
+            for a in o.coeffs.iter_mut() {
+                *a = (*a / w) * four_pi;
+                if !a.is_finite() {
+                    return Err(Error::OutOfDomain);
+                }
+            }
         }
         Ok(out)
     }

@@ -137,7 +137,13 @@ impl<T: Real, const N: usize, const C: usize, const CAP: usize> LeastSquares<T, 
         for r in rhs.iter_mut() {
             ldlt_solve(&a, &mut r.coeffs);
         }
-        Ok(rhs)
+        // The pivot test is relative; at subnormal scale the pivots themselves lose their
+        // precision and the solve can overflow. Such data determines nothing reliably.
+        if rhs.iter().all(|r| r.is_finite()) {
+            Ok(rhs)
+        } else {
+            Err(Error::Underdetermined)
+        }
     }
 
     /// The weighted root-mean-square residual `√(Σ w (f(d) − v)² / Σ w)` per channel of a fit

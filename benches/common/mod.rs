@@ -1,0 +1,113 @@
+//! Shared by every bench and by `examples/tradeoff.rs` (through `#[path]`): the floor kernel
+//! that all timings are divided by, the list of band limits, and a fixed set of directions.
+#![allow(dead_code)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, BenchmarkId, Criterion};
+use shkernel::{basis_into, Direction, Math, Real, Sh};
+
+/// The floor: one multiply-add, one load and one store per output coefficient, for a
+/// const-sized output, never inlined (so it pays the same call overhead as a kernel behind an
+/// `#[inline(never)]` wrapper). `out ← x·out + y` converges to `y/(1−x)` for `|x| < 1`, so
+/// repeated calls keep the values normal (no denormal slow path, no overflow).
+///
+/// Dividing a kernel's time by this one's at the same `N` gives a machine-independent "how many
+/// store-bound passes over the output does the kernel cost" figure.
+#[inline(never)]
+pub fn floor<T: Real, const N: usize>(x: T, y: T, out: &mut [T; N]) {
+    for o in out.iter_mut() {
+        *o = x * *o + y;
+    }
+}
+
+/// The inputs the floor is timed with (`|x| < 1`, see [`floor`]).
+pub fn floor_args<T: Real>() -> (T, T) {
+    (T::from_f64(0.5), T::from_f64(0.25))
+}
+
+/// A benchmark group with the short warm-up and measurement times every bench uses (the
+/// kernels take nanoseconds to microseconds; the medians settle well within this).
+pub fn group<'a>(c: &'a mut Criterion, name: &str) -> BenchmarkGroup<'a, WallTime> {
+    let mut g = c.benchmark_group(name);
+    g.warm_up_time(Duration::from_millis(200))
+        .measurement_time(Duration::from_millis(500))
+        .sample_size(20);
+    g
+}
+
+/// Time the floor at `N` outputs as `floor/L`, `calls` calls per iteration (to match a kernel
+/// that produces `calls·N` outputs per iteration).
+pub fn bench_floor<T: Real, const N: usize>(g: &mut BenchmarkGroup<'_, WallTime>, calls: usize) {
+    let mut out = [T::ZERO; N];
+    let (x, y) = floor_args::<T>();
+    g.bench_function(BenchmarkId::new("floor", Sh::<T, N>::L), |b| {
+        b.iter(|| {
+            for _ in 0..calls {
+                floor(black_box(x), black_box(y), black_box(&mut out))
+            }
+        })
+    });
+}
+
+/// All `Y_lm` at `d` behind a call boundary, like the floor (so both pay one call).
+#[inline(never)]
+pub fn basis_call<T: Real, const N: usize>(d: Direction<T>, out: &mut [T; N]) {
+    basis_into(d, out);
+}
+
+/// Normalise a raw vector with backend `M`, then all `Y_lm`, behind a call boundary.
+#[inline(never)]
+pub fn raw_call<T: Real, M: Math<T>, const N: usize>(v: [T; 3], out: &mut [T; N]) {
+    if let Ok(d) = Direction::new_with::<M>(v[0], v[1], v[2]) {
+        basis_into(d, out);
+    }
+}
+
+/// A fixed function with every coefficient non-zero, `a_i = 1/(1+i)`.
+pub fn test_function<T: Real, const N: usize>() -> Sh<T, N> {
+    Sh::from_array(core::array::from_fn(|i| {
+        T::from_f64(1.0 / (1.0 + i as f64))
+    }))
+}
+
+/// `k` directions spread over the sphere by the golden-angle spiral, shifted half a step off the
+/// poles, in `f64` and rounded to `T` then wrapped unchecked: the same points in every precision
+/// (up to the rounding of the components), generic ones with no coordinate exactly zero.
+pub fn directions<T: Real>(k: usize) -> Vec<Direction<T>> {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    (0..k)
+        .map(|i| {
+            let z = 1.0 - (2.0 * i as f64 + 1.0) / k as f64;
+            let r = (1.0 - z * z).sqrt();
+            let phi = golden * i as f64 + 0.1;
+            let (x, y) = (r * phi.cos(), r * phi.sin());
+            // Renormalise in f64 after rounding so the T point is as unit as T allows.
+            let (xt, yt, zt) = (T::from_f64(x), T::from_f64(y), T::from_f64(z));
+            let n = (xt.to_f64().powi(2) + yt.to_f64().powi(2) + zt.to_f64().powi(2)).sqrt();
+            Direction::new_unchecked(
+                T::from_f64(xt.to_f64() / n),
+                T::from_f64(yt.to_f64() / n),
+                T::from_f64(zt.to_f64() / n),
+            )
+        })
+        .collect()
+}
+
+/// Call `$m!(L, N)` for every benchmarked band limit (`N = (L+1)²`).
+macro_rules! for_each_l {
+    ($m:ident) => {
+        $m!(1, 4);
+        $m!(2, 9);
+        $m!(3, 16);
+        $m!(4, 25);
+        $m!(6, 49);
+        $m!(8, 81);
+        $m!(12, 169);
+        $m!(16, 289);
+        $m!(24, 625);
+        $m!(32, 1089);
+    };
+}

@@ -1,0 +1,176 @@
+//! Batch evaluation: many directions per call, given as structure-of-arrays (`x`, `y`, `z`
+//! slices), several directions per step so the compiler vectorises across directions.
+//!
+//! A single-direction evaluation is a chain of dependent multiplies on a handful of values; it
+//! cannot fill a SIMD unit. Here every step of the recurrence (see [`basis_into`]) runs on a
+//! block of directions at once — 8 for `f32`, 4 for `f64`, one or two SSE/NEON registers or one
+//! AVX register — and each table factor is loaded once per block. Results are bit-identical, per
+//! direction, to the generic recurrence that [`Sh::basis`] runs above `L = 8` (the unrolled
+//! `L ≤ 8` code folds some constants and may differ from it in the last bits).
+//!
+//! Like [`Direction::new_unchecked`](crate::Direction::new_unchecked), the inputs are taken as
+//! the components of unit vectors without a check; a non-unit `v` gives the polynomials'
+//! values at `v` (`Y_lm` scales as `|v|^l`), and NaN propagates to that direction's outputs only.
+//!
+//! [`basis_into`]: crate::basis_into
+
+use crate::recurrence::basis_lanes;
+use crate::{Error, Real, Sh};
+
+/// Directions per step: a 32-byte block (8 `f32` or 4 `f64`).
+const BLOCK_BYTES: usize = 32;
+
+/// Check that `x`, `y`, `z` have one common length and return it.
+fn common_len<T>(x: &[T], y: &[T], z: &[T]) -> Result<usize, Error> {
+    if x.len() == y.len() && y.len() == z.len() {
+        Ok(x.len())
+    } else {
+        Err(Error::SizeMismatch)
+    }
+}
+
+/// Run `block(j0, w, bx, by, bz)` for consecutive blocks of `W` directions starting at `j0`,
+/// `w ≤ W` of them real (only the last block can be short; it is padded with `+z`, whose
+/// outputs `block` discards, so every block runs the same full-width code).
+#[inline(always)]
+fn for_blocks<T: Real, const W: usize>(
+    x: &[T],
+    y: &[T],
+    z: &[T],
+    mut block: impl FnMut(usize, usize, [T; W], [T; W], [T; W]),
+) {
+    let pad = |s: &[T], fill: T| -> [T; W] {
+        match s.first_chunk::<W>() {
+            Some(full) => *full,
+            None => core::array::from_fn(|j| s.get(j).copied().unwrap_or(fill)),
+        }
+    };
+    let mut j0 = 0;
+    while let (Some(bx), Some(by), Some(bz)) = (x.get(j0..), y.get(j0..), z.get(j0..)) {
+        if bx.is_empty() {
+            break;
+        }
+        let w = bx.len().min(W);
+        block(j0, w, pad(bx, T::ZERO), pad(by, T::ZERO), pad(bz, T::ONE));
+        j0 += W;
+    }
+}
+
+/// Write the first `w` lanes of `v` to `dst` (whole-array store for a full block).
+#[inline(always)]
+fn store<T: Copy, const W: usize>(dst: &mut [T], w: usize, v: &[T; W]) {
+    if w == W {
+        if let Some(d) = dst.first_chunk_mut::<W>() {
+            *d = *v;
+        }
+    } else {
+        for (d, v) in dst.iter_mut().zip(v).take(w) {
+            *d = *v;
+        }
+    }
+}
+
+/// Dispatch to the block width of `T` (8 lanes for `f32`, 4 for `f64`).
+macro_rules! with_block_width {
+    ($T:ty, $f:ident ( $($arg:expr),* )) => {
+        if core::mem::size_of::<$T>() == 4 {
+            $f::<_, N, { BLOCK_BYTES / 4 }>($($arg),*)
+        } else {
+            $f::<_, N, { BLOCK_BYTES / 8 }>($($arg),*)
+        }
+    };
+}
+
+/// All `Y_lm(d_j)`, `l ≤ L`, for `K` directions `d_j = (x[j], y[j], z[j])`, coefficient-major:
+/// `out[i·K + j] = Y_i(d_j)` with `i = l(l+1) + m` (row `i` holds coefficient `i` at every
+/// direction, the layout a projection or a least-squares fit reads).
+///
+/// # Errors
+/// [`Error::SizeMismatch`] unless `x`, `y`, `z` have one length `K` and `out.len() = N·K`;
+/// `out` is then untouched.
+///
+/// ```
+/// use shkernel::{batch, Direction, Sh};
+/// let (x, y, z) = ([0.0f32, 0.6], [0.0, 0.0], [1.0, 0.8]);
+/// let mut out = [0.0f32; 9 * 2];
+/// batch::basis_batch::<f32, 9>(&x, &y, &z, &mut out)?;
+/// let at_1 = Sh::<f32, 9>::basis(Direction::new(0.6, 0.0, 0.8)?);
+/// for i in 0..9 {
+///     assert!((out[i * 2 + 1] - at_1[i]).abs() < 1e-6);
+/// }
+/// # Ok::<(), shkernel::Error>(())
+/// ```
+pub fn basis_batch<T: Real, const N: usize>(
+    x: &[T],
+    y: &[T],
+    z: &[T],
+    out: &mut [T],
+) -> Result<(), Error> {
+    let _ = Sh::<T, N>::L;
+    let k = common_len(x, y, z)?;
+    if Some(out.len()) != N.checked_mul(k) {
+        return Err(Error::SizeMismatch);
+    }
+    with_block_width!(T, basis_blocks(x, y, z, out));
+    Ok(())
+}
+
+#[inline(always)]
+fn basis_blocks<T: Real, const N: usize, const W: usize>(x: &[T], y: &[T], z: &[T], out: &mut [T]) {
+    let k = x.len();
+    for_blocks::<T, W>(x, y, z, |j0, w, bx, by, bz| {
+        basis_lanes::<T, N, W>(bx, by, bz, |i, v| {
+            if let Some(row) = out.get_mut(i * k + j0..) {
+                store(row, w, &v);
+            }
+        });
+    });
+}
+
+/// The function `f = Σ_i a_i Y_i` at `K` directions: `out[j] = f(d_j)`,
+/// `d_j = (x[j], y[j], z[j])`, without storing the basis (each `Y_i` is multiplied into the
+/// running sums as it is computed).
+///
+/// The terms are summed column by column (`m = 0, ±1, …`) rather than in index order, so a
+/// result can differ from [`Sh::eval`] by the rounding of the sum, at most about
+/// `N·ε·Σ_i |a_i Y_i(d_j)|`.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] unless `x`, `y`, `z` and `out` have one length; `out` is then
+/// untouched.
+pub fn eval_batch<T: Real, const N: usize>(
+    f: &Sh<T, N>,
+    x: &[T],
+    y: &[T],
+    z: &[T],
+    out: &mut [T],
+) -> Result<(), Error> {
+    let k = common_len(x, y, z)?;
+    if out.len() != k {
+        return Err(Error::SizeMismatch);
+    }
+    with_block_width!(T, eval_blocks(f, x, y, z, out));
+    Ok(())
+}
+
+#[inline(always)]
+fn eval_blocks<T: Real, const N: usize, const W: usize>(
+    f: &Sh<T, N>,
+    x: &[T],
+    y: &[T],
+    z: &[T],
+    out: &mut [T],
+) {
+    for_blocks::<T, W>(x, y, z, |j0, w, bx, by, bz| {
+        let mut acc = [T::ZERO; W];
+        basis_lanes::<T, N, W>(bx, by, bz, |i, v| {
+            let a = f.coeffs.get(i).copied().unwrap_or(T::ZERO);
+            for (s, v) in acc.iter_mut().zip(v) {
+                *s += a * v;
+            }
+        });
+        if let Some(o) = out.get_mut(j0..) {
+            store(o, w, &acc);
+        }
+    });
+}

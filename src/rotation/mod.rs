@@ -1,0 +1,632 @@
+//! Rotation of SH coefficient vectors.
+//!
+//! ## Convention
+//!
+//! A [`Rotation`] holds a proper rotation matrix `R` acting on column vectors, `d ↦ R d`
+//! (row-major `m[i][j] = R_ij`; DirectXMath's row-vector matrices are the transpose).
+//! Rotating a function `f` by `R` gives `g` with `g(R ω) = f(ω)`, i.e. `g(ω) = f(Rᵀ ω)`: a lobe
+//! at `d` moves to `R d`. A rotation never mixes bands: band `l` of `g` is a `(2l+1)×(2l+1)`
+//! orthogonal matrix `D_l(R)` times band `l` of `f`, with `D_l(R₁R₂) = D_l(R₁)D_l(R₂)`.
+//! Band 0 is invariant; in this crate's basis band 1 is `√(3/4π)·(y, z, x)`, so
+//! `D_1[a][b] = R[π(a)][π(b)]` with `π = (1, 2, 0)`: a plain permutation of `R`'s entries, no
+//! sign changes (the basis has no Condon–Shortley phase).
+//!
+//! ## Methods
+//!
+//! * **Sampling** ([`Rotation::rotate_sampling`], the default for `L ≤ 10` in f32, `≤ 8` in f64):
+//!   for each band `l ≥ 2`, `2l+1` stored directions `p_i` with `A_in = Y_ln(p_i)`;
+//!   `g_l = A⁻¹ c` with `c_i = Σ_m f_lm Y_lm(Rᵀ p_i)`, the band evaluated at the inverse-rotated
+//!   directions. Applying it to one vector costs `2l+1` basis evaluations and `2(2l+1)²`
+//!   multiply-adds per band; the explicit matrix is `D_l = A⁻¹ C`, `C_im = Y_lm(Rᵀ p_i)`.
+//!   The directions and `A⁻¹` (inverted in double-double, stored in `f64` and `f32`) come from
+//!   `codegen/src/rotation.rs`, which optimises each set for a small `κ₂(A_l)`; bands
+//!   `2..=16` are stored, one `static` per band and precision, reached through a
+//!   compile-time chain `if L >= l { band::<l>() }`, so a binary built for `L` links only the
+//!   tables of bands `≤ L` in its precision. Above band 16 the sampling entry points use the
+//!   recurrence for the remaining bands.
+//! * **Ivanic–Ruedenberg** ([`Rotation::rotate_ivanic`], the default above those): band `l` of `D` from band `l−1` and band 1 with the 1996 recurrence
+//!   and its 1998 errata, written for this basis (see `ivanic.rs`); any `L ≤ 64`, no tables
+//!   (a 129-entry `√k` table), `O(1)` work per matrix entry: each row of `D_l` is a
+//!   combination of at most five rows of `D_{l−1}`. Stack: two `4N`-entry buffers. Its
+//!   rounding error is flat up to `l ≈ 32` (`‖D_lᵀD_l − I‖ ≤ 5e-14` in `f64`) and then grows
+//!   about 1.2× per band (≈ 1e-12 at `l = 48`, 3e-11 at `l = 64`), so in `f32` keep it to
+//!   `L ≤ 32`.
+//! * **Z axis** ([`Rotation::rotate_z_with`]): `O(L)` with one `sin_cos`.
+//! * **Zonal functions** ([`Rotation::rotate_zonal`], over [`Zonal`](crate::Zonal)): a zonal
+//!   function about axis `a` rotates to the zonal function about `R a`,
+//!   `f_lm = √(4π/(2l+1))·z_l·Y_lm(R a)`.
+//!
+//! ## Conditioning of the stored direction sets
+//!
+//! `κ₂(A_l)` bounds how much the solve amplifies rounding; the f32 rotation error tracks
+//! `κ·ε`. Recomputed by `tests/rotation_tables.rs` with an independent eigensolver:
+//!
+//! | l | 2 | 3 | 4 | 5 | 6 | 7 | 8 | 9 | 10 | 11 | 12 | 13 | 14 | 15 | 16 |
+//! |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|
+//! | κ₂ | 1.55 | 1.69 | 2.02 | 2.23 | 2.47 | 2.54 | 2.86 | 2.97 | 3.08 | 3.32 | 3.46 | 3.60 | 3.75 | 3.79 | 3.87 |
+//!
+//! Every `κ₂ ≤ 4` (documented bound, asserted by the test). Filament's hand-picked band-2
+//! set has `κ₂ = 2.74`; spherical-Fibonacci sets with `2l+1` points are singular for odd `l`.
+//!
+//! ## Accuracy
+//!
+//! Rotate-then-evaluate against evaluation at `Rᵀω` (`tests/rotation.rs`, max over random
+//! rotations and directions, relative to `‖a‖`): `≤ 8e-15` in f64 for every `L ≤ 12` and both
+//! methods, `≤ 6e-7` in f32 for `L ≤ 8`. Both methods match `D_l[n][m] = ∫ Y_ln(ω)
+//! Y_lm(Rᵀω) dω` by exact quadrature to `2e-14` (f64, `L ≤ 12`).
+//!
+//! ## Choosing the method
+//!
+//! Measured on the reference machine (2-core Zen 1 shared with other jobs, so absolute times
+//! are inflated; CPU time per call, best of three, rotation built and applied to one vector;
+//! `benches/rotation.rs` times the same calls), µs, f32 / f64:
+//!
+//! | L | 2 | 4 | 6 | 8 | 10 | 12 | 16 |
+//! |---|---|---|---|---|---|---|---|
+//! | sampling | 0.040 / 0.038 | 0.22 / 0.25 | 0.59 / 0.97 | 1.38 / 2.05 | 2.78 / 4.62 | 5.30 / 8.45 | 15.1 / 25.9 |
+//! | recurrence | 0.13 / 0.15 | 0.57 / 0.80 | 1.22 / 1.47 | 2.74 / 2.59 | 3.52 / 4.05 | 5.29 / 6.03 | 10.4 / 12.8 |
+//!
+//! Sampling evaluates band `l` at `2l+1` directions, `O(l²)` each (all directions at once, one
+//! SIMD lane per direction), `O(L⁴)` in all; the recurrence is `O(1)` per entry, `O(L³)`, with a
+//! larger constant. So [`Rotation::rotate`] and [`Rotation::rotate_channels`] sample for
+//! `L ≤` [`SAMPLING_MAX_L_F32`] `= 10` in f32 (at `L = 12` the two tie) and
+//! `L ≤` [`SAMPLING_MAX_L_F64`] `= 8` in f64. Building the explicit matrix crosses over earlier,
+//! because sampling then needs the `(2l+1)³` product `A⁻¹C` (f32: 0.43 against 0.59 µs at
+//! `L = 4`, 0.93 against 0.77 at `L = 5`): [`Rotation::matrix`] samples for
+//! `L ≤` [`MATRIX_SAMPLING_MAX_L`] `= 4`. Three channels at once cost 1.4–1.7× one channel by
+//! sampling (the evaluations are shared) and 1.1–1.3× by the recurrence (the matrices are).
+
+mod ivanic;
+pub(crate) mod sampling;
+mod zaxis;
+
+use core::ops::Mul;
+
+use crate::generated::rotation as tables;
+use crate::{coeff_count, Direction, Error, Real, Sh};
+
+/// The largest band limit for which [`Rotation::rotate`] and [`Rotation::rotate_channels`]
+/// use the sampling method in `f32` (the measured crossover, see the module docs); above it
+/// the Ivanic–Ruedenberg recurrence is faster.
+pub const SAMPLING_MAX_L_F32: usize = 10;
+
+/// [`SAMPLING_MAX_L_F32`] for `f64`, where the recurrence catches up sooner (measured: it is
+/// 12 % faster at `L = 10`, 20 % slower at `L = 8`).
+pub const SAMPLING_MAX_L_F64: usize = 8;
+
+/// The crossover for precision `T` (folds to a constant).
+#[inline(always)]
+fn sampling_max_l<T: Real>() -> usize {
+    if T::MANTISSA_DIGITS <= 24 {
+        SAMPLING_MAX_L_F32
+    } else {
+        SAMPLING_MAX_L_F64
+    }
+}
+
+/// The largest band limit for which [`Rotation::matrix`] builds the blocks by sampling; above
+/// it the recurrence is faster.
+pub const MATRIX_SAMPLING_MAX_L: usize = 4;
+
+/// The largest band with a stored sampling direction set.
+pub const SAMPLING_TABLE_MAX_L: usize = tables::MAX_TABLE_L;
+
+/// The number of entries of the block-diagonal rotation matrix of bands `0..=l`:
+/// `Σ_{k≤l} (2k+1)² = (l+1)(2l+1)(2l+3)/3`.
+pub const fn block_len(l: usize) -> usize {
+    (l + 1) * (2 * l + 1) * (2 * l + 3) / 3
+}
+
+/// The offset of band `l`'s block: `Σ_{k<l} (2k+1)² = l(2l−1)(2l+1)/3`.
+#[inline(always)]
+pub(crate) const fn block_offset(l: usize) -> usize {
+    if l == 0 {
+        0
+    } else {
+        block_len(l - 1)
+    }
+}
+
+/// `κ₂(A_l)` of the stored sampling set of band `l` (1 for bands 0 and 1, which need no set),
+/// as computed by the generator; `None` above [`SAMPLING_TABLE_MAX_L`].
+pub fn sampling_condition_number(l: usize) -> Option<f64> {
+    tables::KAPPA.get(l).copied()
+}
+
+/// The stored sampling directions of band `l` (flat `x, y, z` per direction, `2l+1`
+/// directions) and `A⁻¹` (row-major, `(2l+1)²`, `g_n = Σ_i A⁻¹[n][i]·c_i`), for inspection and
+/// testing; `None` for `l < 2` or above [`SAMPLING_TABLE_MAX_L`]. Calling this links every
+/// band's table of precision `T`.
+pub fn sampling_table<T: Real>(l: usize) -> Option<(&'static [T], &'static [T])> {
+    tables::table::<T>(l)
+}
+
+/// A proper rotation of 3-space, `d ↦ R d`, and of SH functions, `g(ω) = f(Rᵀω)`.
+///
+/// Built checked from a matrix ([`Rotation::from_matrix`]) or a unit quaternion
+/// ([`Rotation::from_quaternion`]), or unchecked for trusted input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Rotation<T> {
+    m: [[T; 3]; 3],
+}
+
+impl<T: Real> Default for Rotation<T> {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+impl<T: Real> Rotation<T> {
+    /// The identity.
+    pub const IDENTITY: Self = Self {
+        m: [
+            [T::ONE, T::ZERO, T::ZERO],
+            [T::ZERO, T::ONE, T::ZERO],
+            [T::ZERO, T::ZERO, T::ONE],
+        ],
+    };
+
+    /// The tolerance of the checked constructors: `256·ε` (`3.1e-5` in `f32`, `5.7e-14` in
+    /// `f64`), on every entry of `RᵀR − I` and on `|q|² − 1`. An input this far from a
+    /// rotation rotates SH with an extra error of about `l` times it in band `l`.
+    pub fn tolerance() -> T {
+        T::EPSILON * T::from_f64(256.0)
+    }
+
+    /// From a row-major matrix `m[i][j] = R_ij` acting on column vectors.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a NaN or infinite entry, [`Error::NotOrthonormal`] if an entry
+    /// of `RᵀR − I` exceeds [`Rotation::tolerance`] in magnitude, [`Error::NotProperRotation`]
+    /// if `det R < 0` (a reflection).
+    pub fn from_matrix(m: [[T; 3]; 3]) -> Result<Self, Error> {
+        if !m.iter().flatten().all(|v| v.is_finite()) {
+            return Err(Error::NonFinite);
+        }
+        let tol = Self::tolerance();
+        for i in 0..3 {
+            for j in 0..3 {
+                let g = m[0][i] * m[0][j] + m[1][i] * m[1][j] + m[2][i] * m[2][j];
+                let e = if i == j { T::ONE } else { T::ZERO };
+                if (g - e).abs() > tol {
+                    return Err(Error::NotOrthonormal);
+                }
+            }
+        }
+        let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+        if det < T::ZERO {
+            return Err(Error::NotProperRotation);
+        }
+        Ok(Self { m })
+    }
+
+    /// From a row-major matrix without checks. For trusted rotation matrices only: a matrix
+    /// that is not orthonormal gives results that are not rotations (bands are then not
+    /// norm-preserving); NaN or infinite entries propagate NaN into every result.
+    #[inline(always)]
+    pub const fn from_matrix_unchecked(m: [[T; 3]; 3]) -> Self {
+        Self { m }
+    }
+
+    /// From a unit quaternion `w + xi + yj + zk` (the rotation `v ↦ q v q*`).
+    ///
+    /// The matrix is built with `s = 2/|q|²`, so it is orthonormal to rounding even for a
+    /// quaternion that is unit only within the tolerance.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a NaN or infinite component, [`Error::NotUnitQuaternion`] if
+    /// `||q|² − 1|` exceeds [`Rotation::tolerance`].
+    pub fn from_quaternion(w: T, x: T, y: T, z: T) -> Result<Self, Error> {
+        if !(w.is_finite() && x.is_finite() && y.is_finite() && z.is_finite()) {
+            return Err(Error::NonFinite);
+        }
+        let n2 = w * w + x * x + y * y + z * z;
+        if (n2 - T::ONE).abs() > Self::tolerance() {
+            return Err(Error::NotUnitQuaternion);
+        }
+        Ok(Self::from_quaternion_unchecked(w, x, y, z))
+    }
+
+    /// From a quaternion without checks: any non-zero finite quaternion gives the rotation of
+    /// `q/|q|`; zero or non-finite components give NaN entries.
+    #[inline]
+    pub fn from_quaternion_unchecked(w: T, x: T, y: T, z: T) -> Self {
+        let s = T::TWO / (w * w + x * x + y * y + z * z);
+        let (xx, yy, zz) = (s * x * x, s * y * y, s * z * z);
+        let (xy, xz, yz) = (s * x * y, s * x * z, s * y * z);
+        let (wx, wy, wz) = (s * w * x, s * w * y, s * w * z);
+        Self {
+            m: [
+                [T::ONE - yy - zz, xy - wz, xz + wy],
+                [xy + wz, T::ONE - xx - zz, yz - wx],
+                [xz - wy, yz + wx, T::ONE - xx - yy],
+            ],
+        }
+    }
+
+    /// The rotation by `angle` (radians, right-handed) about `axis`, with backend `M`
+    /// (Rodrigues' formula).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] if `angle` is NaN or infinite.
+    pub fn from_axis_angle_with<M: crate::Math<T>>(
+        axis: Direction<T>,
+        angle: T,
+    ) -> Result<Self, Error> {
+        if !angle.is_finite() {
+            return Err(Error::NonFinite);
+        }
+        let (s, c) = M::sin_cos(angle * T::HALF);
+        Ok(Self::from_quaternion_unchecked(
+            c,
+            s * axis.x(),
+            s * axis.y(),
+            s * axis.z(),
+        ))
+    }
+
+    /// [`Rotation::from_axis_angle_with`] with the [`DefaultMath`](crate::DefaultMath) backend.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] if `angle` is NaN or infinite.
+    pub fn from_axis_angle(axis: Direction<T>, angle: T) -> Result<Self, Error>
+    where
+        crate::DefaultMath: crate::Math<T>,
+    {
+        Self::from_axis_angle_with::<crate::DefaultMath>(axis, angle)
+    }
+
+    /// The matrix, row-major, `m[i][j] = R_ij`.
+    #[inline(always)]
+    pub const fn matrix3(&self) -> [[T; 3]; 3] {
+        self.m
+    }
+
+    /// The inverse rotation `Rᵀ` (exact).
+    #[inline]
+    pub fn inverse(&self) -> Self {
+        let m = self.m;
+        Self {
+            m: [
+                [m[0][0], m[1][0], m[2][0]],
+                [m[0][1], m[1][1], m[2][1]],
+                [m[0][2], m[1][2], m[2][2]],
+            ],
+        }
+    }
+
+    /// `self` followed by `next`: the rotation `next · self`.
+    #[inline]
+    pub fn then(&self, next: &Self) -> Self {
+        *next * *self
+    }
+
+    /// `R d`, the image of a direction.
+    #[inline]
+    pub fn apply(&self, d: Direction<T>) -> Direction<T> {
+        let v = d.to_array();
+        let r = |i: usize| self.m[i][0] * v[0] + self.m[i][1] * v[1] + self.m[i][2] * v[2];
+        Direction::new_unchecked(r(0), r(1), r(2))
+    }
+
+    /// Exactly the identity matrix: rotations by it return their input unchanged (bit for
+    /// bit), which the floating-point solve or recurrence would only reproduce to rounding.
+    #[inline(always)]
+    pub fn is_identity(&self) -> bool {
+        self.m == Self::IDENTITY.m
+    }
+
+    /// Band 1, `D_1[a][b] = R[π(a)][π(b)]`, `π = (1, 2, 0)`, row-major.
+    #[inline(always)]
+    fn band1(&self) -> [T; 9] {
+        const P: [usize; 3] = [1, 2, 0];
+        core::array::from_fn(|k| self.m[P[k / 3]][P[k % 3]])
+    }
+
+    /// Rotate `f`: the coefficients of `g(ω) = f(Rᵀω)`, by the faster method for this band
+    /// limit and precision (sampling for `L ≤` [`SAMPLING_MAX_L_F32`] in `f32`,
+    /// [`SAMPLING_MAX_L_F64`] in `f64`; Ivanic–Ruedenberg above).
+    #[inline]
+    pub fn rotate<const N: usize>(&self, f: &Sh<T, N>) -> Sh<T, N> {
+        let [g] = self.rotate_channels(core::array::from_ref(f));
+        g
+    }
+
+    /// [`Rotation::rotate`] in place.
+    #[inline]
+    pub fn rotate_in_place<const N: usize>(&self, f: &mut Sh<T, N>) {
+        *f = self.rotate(f);
+    }
+
+    /// Rotate `C` functions at once (RGB: `C = 3`), sharing the rotated directions and their
+    /// basis evaluations between channels.
+    #[inline]
+    pub fn rotate_channels<const N: usize, const C: usize>(
+        &self,
+        f: &[Sh<T, N>; C],
+    ) -> [Sh<T, N>; C] {
+        if Sh::<T, N>::L <= sampling_max_l::<T>() {
+            self.rotate_sampling(f)
+        } else {
+            self.rotate_ivanic(f)
+        }
+    }
+
+    /// Bands 0 and 1 of every channel (shared by both methods).
+    #[inline(always)]
+    fn low_bands<const N: usize, const C: usize>(&self, f: &[Sh<T, N>; C], g: &mut [Sh<T, N>; C]) {
+        let d1 = self.band1();
+        for (fc, gc) in f.iter().zip(g.iter_mut()) {
+            gc.coeffs[0] = fc.coeffs[0];
+            if N >= 4 {
+                for a in 0..3 {
+                    gc.coeffs[1 + a] = d1[3 * a] * fc.coeffs[1]
+                        + d1[3 * a + 1] * fc.coeffs[2]
+                        + d1[3 * a + 2] * fc.coeffs[3];
+                }
+            }
+        }
+    }
+
+    /// Rotate `C` functions by the sampling method (bands above
+    /// [`SAMPLING_TABLE_MAX_L`] by the recurrence).
+    pub fn rotate_sampling<const N: usize, const C: usize>(
+        &self,
+        f: &[Sh<T, N>; C],
+    ) -> [Sh<T, N>; C] {
+        self.rotate_by(f, true)
+    }
+
+    /// Rotate `C` functions by the Ivanic–Ruedenberg recurrence (any `L ≤ 64`).
+    pub fn rotate_ivanic<const N: usize, const C: usize>(
+        &self,
+        f: &[Sh<T, N>; C],
+    ) -> [Sh<T, N>; C] {
+        self.rotate_by(f, false)
+    }
+
+    /// Both methods: bands 0 and 1 directly, then the stored bands by sampling (if `sampled`),
+    /// then the rest by the recurrence.
+    #[inline(always)]
+    fn rotate_by<const N: usize, const C: usize>(
+        &self,
+        f: &[Sh<T, N>; C],
+        sampled: bool,
+    ) -> [Sh<T, N>; C] {
+        if self.is_identity() {
+            return *f;
+        }
+        let lmax = Sh::<T, N>::L;
+        let mut g = [Sh::<T, N>::zero(); C];
+        self.low_bands(f, &mut g);
+        let mut from = 2;
+        if sampled {
+            Self::for_each_sampled_band(
+                lmax,
+                &mut sampling::Direct {
+                    r: &self.m,
+                    src: f,
+                    dst: &mut g,
+                },
+            );
+            from = SAMPLING_TABLE_MAX_L + 1;
+        }
+        if lmax >= from {
+            self.ivanic_bands(f, &mut g, from);
+        }
+        g
+    }
+
+    /// Bands `from..=L` of `g` from `f` by the recurrence, building each band matrix from the
+    /// previous one in two ping-pong buffers of `4N ≥ (2L+1)²` entries.
+    fn ivanic_bands<const N: usize, const C: usize>(
+        &self,
+        f: &[Sh<T, N>; C],
+        g: &mut [Sh<T, N>; C],
+        from: usize,
+    ) {
+        let lmax = Sh::<T, N>::L;
+        let d1 = self.band1();
+        let mut a = [[T::ZERO; N]; 4];
+        let mut b = [[T::ZERO; N]; 4];
+        let (mut prev, mut cur) = (a.as_flattened_mut(), b.as_flattened_mut());
+        prev[..9].copy_from_slice(&d1);
+        for l in 2..=lmax {
+            ivanic::band(l, &d1, prev, cur);
+            if l >= from {
+                let w = 2 * l + 1;
+                let off = l * l;
+                for (fc, gc) in f.iter().zip(g.iter_mut()) {
+                    apply_block(
+                        &cur[..w * w],
+                        &fc.coeffs[off..off + w],
+                        &mut gc.coeffs[off..off + w],
+                    );
+                }
+            }
+            core::mem::swap(&mut prev, &mut cur);
+        }
+    }
+
+    /// The explicit block-diagonal matrix of this rotation for band limit `L` (`K =`
+    /// [`block_len`]`(L)`), for applying one rotation to many vectors; by the faster method for
+    /// this `L`, like [`Rotation::rotate`].
+    pub fn matrix<const N: usize, const K: usize>(&self) -> ShRotation<T, N, K> {
+        if Sh::<T, N>::L <= MATRIX_SAMPLING_MAX_L {
+            self.matrix_sampling()
+        } else {
+            self.matrix_ivanic()
+        }
+    }
+
+    /// [`Rotation::matrix`] by the sampling method, `D_l = A⁻¹ C` (bands above
+    /// [`SAMPLING_TABLE_MAX_L`] by the recurrence).
+    pub fn matrix_sampling<const N: usize, const K: usize>(&self) -> ShRotation<T, N, K> {
+        self.matrix_by(true)
+    }
+
+    /// [`Rotation::matrix`] by the Ivanic–Ruedenberg recurrence.
+    pub fn matrix_ivanic<const N: usize, const K: usize>(&self) -> ShRotation<T, N, K> {
+        self.matrix_by(false)
+    }
+
+    #[inline(always)]
+    fn matrix_by<const N: usize, const K: usize>(&self, sampled: bool) -> ShRotation<T, N, K> {
+        if self.is_identity() {
+            return ShRotation::identity();
+        }
+        let lmax = Sh::<T, N>::L;
+        let mut out = ShRotation::<T, N, K>::low_bands(self);
+        let mut from = 2;
+        if sampled {
+            Self::for_each_sampled_band(
+                lmax,
+                &mut sampling::Matrix {
+                    r: &self.m,
+                    blocks: &mut out.blocks,
+                },
+            );
+            from = SAMPLING_TABLE_MAX_L + 1;
+        }
+        out.ivanic_from(from);
+        out
+    }
+
+    /// Rotate a zonal function: the zonal function `z` about `axis` (its `+z` turned to `axis`,
+    /// [`Zonal::rotate_to`](crate::Zonal::rotate_to)) rotated by `R` is the same profile about
+    /// `R·axis`, `f_lm = √(4π/(2l+1))·z_l·Y_lm(R·axis)`: one basis evaluation, `O(N)`.
+    #[inline]
+    pub fn rotate_zonal<const L1: usize, const N: usize>(
+        &self,
+        z: &crate::Zonal<T, L1>,
+        axis: Direction<T>,
+    ) -> Sh<T, N> {
+        z.rotate_to(self.apply(axis))
+    }
+}
+
+/// `Σ_i a_i b_i` over the shorter of the two.
+#[inline(always)]
+pub(crate) fn dot<T: Real>(a: &[T], b: &[T]) -> T {
+    let mut s = T::ZERO;
+    for (&x, &y) in a.iter().zip(b) {
+        s += x * y;
+    }
+    s
+}
+
+/// `out = D · x` for one band (`D` row-major `w×w`).
+#[inline(always)]
+fn apply_block<T: Real>(d: &[T], x: &[T], out: &mut [T]) {
+    for (o, row) in out.iter_mut().zip(d.chunks_exact(x.len())) {
+        *o = dot(row, x);
+    }
+}
+
+/// `R₁ · R₂` (apply `R₂` first).
+impl<T: Real> Mul for Rotation<T> {
+    type Output = Self;
+    fn mul(self, o: Self) -> Self {
+        let (a, b) = (self.m, o.m);
+        Self {
+            m: core::array::from_fn(|i| {
+                core::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
+            }),
+        }
+    }
+}
+
+/// The rotation of SH functions with bands `0..=L` as an explicit block-diagonal matrix:
+/// band `l`'s orthogonal `(2l+1)×(2l+1)` block `D_l` (row-major, `g_l = D_l f_l`) for every
+/// `l ≤ L`, `K =` [`block_len`]`(L)` entries in all (checked at compile time).
+///
+/// Build it once with [`Rotation::matrix`] and apply it to many vectors: `Σ(2l+1)²`
+/// multiply-adds per vector (35 / 165 / 969 at `L = 2 / 4 / 8`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct ShRotation<T, const N: usize, const K: usize> {
+    blocks: [T; K],
+}
+
+impl<T: Real, const N: usize, const K: usize> ShRotation<T, N, K> {
+    const CHECK: () = assert!(
+        K == block_len(Sh::<T, N>::L),
+        "ShRotation<T, N, K>: K must be block_len(L) for N = (L+1)^2"
+    );
+
+    /// The identity (every block the identity matrix).
+    pub fn identity() -> Self {
+        let () = Self::CHECK;
+        let mut blocks = [T::ZERO; K];
+        for l in 0..=Sh::<T, N>::L {
+            let w = 2 * l + 1;
+            for a in 0..w {
+                blocks[block_offset(l) + a * (w + 1)] = T::ONE;
+            }
+        }
+        Self { blocks }
+    }
+
+    fn low_bands(r: &Rotation<T>) -> Self {
+        let () = Self::CHECK;
+        let mut blocks = [T::ZERO; K];
+        blocks[0] = T::ONE;
+        if N >= 4 {
+            blocks[1..10].copy_from_slice(&r.band1());
+        }
+        Self { blocks }
+    }
+
+    /// Fill bands `from..=L` by the recurrence (band `from − 1` must be present).
+    fn ivanic_from(&mut self, from: usize) {
+        let d1: [T; 9] = core::array::from_fn(|k| self.blocks[1 + k]);
+        for l in from..=Sh::<T, N>::L {
+            let (head, tail) = self.blocks.split_at_mut(block_offset(l));
+            ivanic::band(l, &d1, &head[block_offset(l - 1)..], tail);
+        }
+    }
+
+    /// The block of band `l` (row-major `(2l+1)²`, `g_l[a] = Σ_b D_l[a][b] f_l[b]`), or `None`
+    /// if `l > L`.
+    pub fn band(&self, l: usize) -> Option<&[T]> {
+        if l > Sh::<T, N>::L {
+            return None;
+        }
+        self.blocks.get(block_offset(l)..block_len(l))
+    }
+
+    /// All blocks, band after band.
+    pub fn as_array(&self) -> &[T; K] {
+        &self.blocks
+    }
+
+    /// Apply to one vector.
+    #[inline]
+    pub fn apply(&self, f: &Sh<T, N>) -> Sh<T, N> {
+        let [g] = self.apply_channels(core::array::from_ref(f));
+        g
+    }
+
+    /// Apply to `C` vectors (RGB: `C = 3`).
+    #[inline]
+    pub fn apply_channels<const C: usize>(&self, f: &[Sh<T, N>; C]) -> [Sh<T, N>; C] {
+        let mut g = [Sh::<T, N>::zero(); C];
+        for (fc, gc) in f.iter().zip(g.iter_mut()) {
+            for l in 0..=Sh::<T, N>::L {
+                let (o, w) = (l * l, 2 * l + 1);
+                apply_block(
+                    &self.blocks[block_offset(l)..block_len(l)],
+                    &fc.coeffs[o..o + w],
+                    &mut gc.coeffs[o..o + w],
+                );
+            }
+        }
+        g
+    }
+}
+
+const _: () = assert!(block_len(2) == 35 && block_len(4) == 165 && block_len(8) == 969);
+const _: () = assert!(coeff_count(16) == 289 && block_offset(2) == 10);

@@ -1,0 +1,206 @@
+//! Batch evaluation (`shkernel::batch`) against the independent mpmath reference data and
+//! against the single-direction evaluator.
+//!
+//! Tolerances:
+//! * against the reference: the crate's documented per-band bound `ε·(l+1)²·√((2l+1)/4π)`
+//!   (see tests/reference.rs for why it has that shape), unchanged: batching must lose nothing;
+//! * against `Sh::basis` above `L = 8`: exact equality, because both run the same recurrence
+//!   with the same operations in the same order (the batch only runs several directions side by
+//!   side), so any difference is a bug, not rounding;
+//! * `eval_batch` against the reference function value `Σ a_i Y_i` (reference `Y_i`, summed in
+//!   f64): the basis error `Σ |a_i|·bound(l_i)` plus the rounding of an `N`-term sum in `T`,
+//!   `N·ε·Σ |a_i Y_i|` (the standard worst-case bound for recursive summation).
+
+mod common;
+
+use common::{read_reference, Record, Rng};
+use shkernel::batch::{basis_batch, eval_batch};
+use shkernel::{coeff_count, Direction, Error, Real, Sh};
+
+fn band_bound<T: Real>(l: usize) -> f64 {
+    let lf = l as f64;
+    T::EPSILON.to_f64()
+        * (lf + 1.0).powi(2)
+        * ((2.0 * lf + 1.0) / (4.0 * std::f64::consts::PI)).sqrt()
+}
+
+fn band_of(i: usize) -> usize {
+    i.isqrt()
+}
+
+/// Directions as structure of arrays.
+fn split<T: Real>(d: &[Direction<T>]) -> (Vec<T>, Vec<T>, Vec<T>) {
+    (
+        d.iter().map(|d| d.x()).collect(),
+        d.iter().map(|d| d.y()).collect(),
+        d.iter().map(|d| d.z()).collect(),
+    )
+}
+
+/// The reference inputs normalised exactly as `Direction::new` does (the reference values are
+/// at the exact normalisation of the raw triple, so the normalisation's rounding is inside the
+/// band bound, as in tests/reference.rs), split into x, y, z.
+fn soa<T: Real>(recs: &[Record]) -> (Vec<T>, Vec<T>, Vec<T>) {
+    let d: Vec<Direction<T>> = recs
+        .iter()
+        .map(|r| {
+            let [x, y, z] = r.input.map(T::from_f64);
+            Direction::new(x, y, z).expect("reference inputs are finite and non-zero")
+        })
+        .collect();
+    split(&d)
+}
+
+fn check_reference<T: Real, const N: usize>(recs: &[Record]) {
+    let (x, y, z) = soa::<T>(recs);
+    let k = recs.len();
+    let mut out = vec![T::ZERO; N * k];
+    basis_batch::<T, N>(&x, &y, &z, &mut out).unwrap();
+    for (j, r) in recs.iter().enumerate() {
+        for i in 0..N {
+            let e = (out[i * k + j].to_f64() - r.values[i]).abs();
+            let bound = band_bound::<T>(band_of(i));
+            assert!(
+                e <= bound,
+                "{} L = {}: Y_{i} at {:?}: error {e:.3e} > {bound:.3e}",
+                T::NAME,
+                Sh::<T, N>::L,
+                r.input
+            );
+        }
+    }
+}
+
+#[test]
+fn basis_batch_meets_the_band_bound_against_the_reference() {
+    let (_, f64s) = read_reference("eval_f64_l32.bin");
+    check_reference::<f64, { coeff_count(2) }>(&f64s);
+    check_reference::<f64, { coeff_count(8) }>(&f64s);
+    check_reference::<f64, { coeff_count(9) }>(&f64s);
+    check_reference::<f64, { coeff_count(32) }>(&f64s);
+    let (_, f32s) = read_reference("eval_f32_l64.bin");
+    check_reference::<f32, { coeff_count(4) }>(&f32s);
+    check_reference::<f32, { coeff_count(16) }>(&f32s);
+    check_reference::<f32, { coeff_count(64) }>(&f32s);
+}
+
+/// Every length from 0 to 3 blocks (covering full blocks and every tail width), compared with
+/// `Sh::basis` direction by direction.
+fn check_ragged<T: Real, const N: usize>(exact: bool) {
+    let mut rng = Rng(7);
+    for k in 0..=3 * 8 + 1 {
+        let d: Vec<Direction<T>> = (0..k)
+            .map(|_| {
+                let [x, y, z] = rng.unit().map(T::from_f64);
+                Direction::new(x, y, z).unwrap()
+            })
+            .collect();
+        let (x, y, z) = split(&d);
+        let mut out = vec![T::ZERO; N * k];
+        basis_batch::<T, N>(&x, &y, &z, &mut out).unwrap();
+        for (j, &dj) in d.iter().enumerate() {
+            let b = Sh::<T, N>::basis(dj);
+            for i in 0..N {
+                let (got, want) = (out[i * k + j], b[i]);
+                if exact {
+                    assert_eq!(got, want, "K = {k}, direction {j}, Y_{i}");
+                } else {
+                    // Both are within the band bound of the truth.
+                    let tol = 2.0 * band_bound::<T>(band_of(i));
+                    let e = (got - want).abs().to_f64();
+                    assert!(
+                        e <= tol,
+                        "K = {k}, direction {j}, Y_{i}: {e:.3e} > {tol:.3e}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn every_tail_length_matches_single_direction_evaluation() {
+    check_ragged::<f32, { coeff_count(9) }>(true);
+    check_ragged::<f64, { coeff_count(9) }>(true);
+    check_ragged::<f32, { coeff_count(16) }>(true);
+    check_ragged::<f64, { coeff_count(20) }>(true);
+    check_ragged::<f32, { coeff_count(3) }>(false);
+    check_ragged::<f64, { coeff_count(6) }>(false);
+}
+
+fn check_eval<T: Real, const N: usize>(recs: &[Record]) {
+    let (x, y, z) = soa::<T>(recs);
+    let mut rng = Rng(11);
+    let a: [T; N] = core::array::from_fn(|_| T::from_f64(2.0 * rng.uniform() - 1.0));
+    let f = Sh::from_array(a);
+    let mut out = vec![T::ZERO; recs.len()];
+    eval_batch(&f, &x, &y, &z, &mut out).unwrap();
+    let eps = T::EPSILON.to_f64();
+    for (j, r) in recs.iter().enumerate() {
+        let (mut want, mut basis_err, mut mag) = (0.0, 0.0, 0.0);
+        for (i, ai) in a.iter().enumerate() {
+            let ai = ai.to_f64();
+            want += ai * r.values[i];
+            basis_err += ai.abs() * band_bound::<T>(band_of(i));
+            mag += (ai * r.values[i]).abs();
+        }
+        let tol = basis_err + N as f64 * eps * mag;
+        let e = (out[j].to_f64() - want).abs();
+        assert!(
+            e <= tol,
+            "{} L = {} at {:?}: {e:.3e} > {tol:.3e}",
+            T::NAME,
+            Sh::<T, N>::L,
+            r.input
+        );
+    }
+}
+
+#[test]
+fn eval_batch_matches_the_reference_function_value() {
+    let (_, f64s) = read_reference("eval_f64_l32.bin");
+    check_eval::<f64, { coeff_count(4) }>(&f64s);
+    check_eval::<f64, { coeff_count(32) }>(&f64s);
+    let (_, f32s) = read_reference("eval_f32_l64.bin");
+    check_eval::<f32, { coeff_count(2) }>(&f32s);
+    check_eval::<f32, { coeff_count(16) }>(&f32s);
+}
+
+#[test]
+fn mismatched_lengths_are_rejected_and_leave_the_output_alone() {
+    let v = [0.0f32, 0.0, 0.0];
+    let z = [1.0f32, 1.0, 1.0];
+    let mut out = [7.0f32; 4 * 3];
+    let e = basis_batch::<f32, 4>(&v, &v[..2], &z, &mut out);
+    assert_eq!(e, Err(Error::SizeMismatch));
+    let e = basis_batch::<f32, 4>(&v, &v, &z, &mut out[..11]);
+    assert_eq!(e, Err(Error::SizeMismatch));
+    let f = Sh::<f32, 4>::zero();
+    assert_eq!(
+        eval_batch(&f, &v, &v, &z, &mut out[..2]),
+        Err(Error::SizeMismatch)
+    );
+    assert!(out.iter().all(|&o| o == 7.0));
+    // No directions: nothing to do, and nothing is an error.
+    assert_eq!(basis_batch::<f32, 4>(&[], &[], &[], &mut []), Ok(()));
+}
+
+#[test]
+fn a_nan_direction_poisons_only_its_own_outputs() {
+    // Direction 1 of 3 has a NaN x; the other two are +z and +x, whose basis is known in closed form:
+    // Y_00 = 1/(2√π), Y_10 = √(3/4π)·z, Y_11 = √(3/4π)·x, Y_1,−1 = √(3/4π)·y.
+    let (x, y, z) = ([0.0f64, f64::NAN, 1.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
+    let mut out = [0.0f64; 4 * 3];
+    basis_batch::<f64, 4>(&x, &y, &z, &mut out).unwrap();
+    let c0 = 0.5 / std::f64::consts::PI.sqrt();
+    let c1 = (3.0 / (4.0 * std::f64::consts::PI)).sqrt();
+    let want = [[c0, 0.0, c1, 0.0], [c0, 0.0, 0.0, c1]];
+    for i in 0..4 {
+        assert!((out[i * 3] - want[0][i]).abs() <= 1e-16, "+z, Y_{i}");
+        assert!((out[i * 3 + 2] - want[1][i]).abs() <= 1e-16, "+x, Y_{i}");
+    }
+    // The NaN is in x, so the outputs that involve x (Y_1,−1 = q·Im(x + iy), Y_11 = q·Re) are
+    // NaN; Y_00 (a constant) and Y_10 (z only) stay finite.
+    assert!(out[3 + 1].is_nan() && out[3 * 3 + 1].is_nan());
+    assert!(out[1].is_finite() && out[2 * 3 + 1].is_finite());
+}

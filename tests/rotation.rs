@@ -1,0 +1,461 @@
+//! Rotation: both methods against evaluation at the inverse-rotated direction and against the
+//! quadrature reference `D_l[n][m] = ∫ Y_ln(ω) Y_lm(Rᵀω) dω`; group properties; the Z and
+//! zonal fast paths; typed errors for bad input.
+
+mod common_rot;
+
+use common_rot::*;
+use shkernel::rotation::block_len;
+use shkernel::{Direction, Error, Libm, Rotation, Sh, ShRotation, Zonal};
+
+fn rotation(q: [f64; 4]) -> Rotation<f64> {
+    Rotation::from_matrix(quat_matrix(q)).expect("a rotation")
+}
+
+fn max_abs(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Method {
+    Default,
+    Sampling,
+    Ivanic,
+}
+
+fn rotate<const N: usize>(r: &Rotation<f64>, f: &Sh<f64, N>, m: Method) -> Sh<f64, N> {
+    match m {
+        Method::Default => r.rotate(f),
+        Method::Sampling => r.rotate_sampling(core::array::from_ref(f))[0],
+        Method::Ivanic => r.rotate_ivanic(core::array::from_ref(f))[0],
+    }
+}
+
+/// max over rotations and directions of |g(ω) − f(Rᵀω)| / ‖a‖, f64.
+fn eval_error_f64<const N: usize>(m: Method, rotations: usize, seed: u64) -> f64 {
+    let mut rng = Rng::new(seed);
+    let mut worst: f64 = 0.0;
+    for _ in 0..rotations {
+        let rm = quat_matrix(rng.quaternion());
+        let r = Rotation::from_matrix(rm).unwrap();
+        let f = random_sh::<N>(&mut rng);
+        let g = rotate(&r, &f, m);
+        for _ in 0..8 {
+            let w = rng.direction();
+            let e = (g.eval(dir(w)) - f.eval(dir(mul_t(&rm, w)))).abs();
+            worst = worst.max(e / f.norm());
+        }
+    }
+    worst
+}
+
+#[test]
+fn rotate_then_evaluate_f64_both_methods() {
+    // Bound from the issue: 1e-13·‖a‖. Pointwise errors are the coefficient error times
+    // ‖Y(ω)‖ = (L+1)/√(4π) ≤ 3.7 here, plus the evaluation's own ≤ 2e-15 rounding.
+    macro_rules! check {
+        ($($l:literal),*) => {$(
+            for m in [Method::Default, Method::Sampling, Method::Ivanic] {
+                let e = eval_error_f64::<{ n($l) }>(m, 40, $l);
+                println!("f64 L={} {:?}: {e:.2e}", $l, m);
+                assert!(e <= 1e-13, "L={} {:?}: {e:e}", $l, m);
+            }
+        )*};
+    }
+    check!(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12);
+}
+
+#[test]
+fn rotate_then_evaluate_f32() {
+    // Bound from the issue: 1e-6·‖a‖ for L ≤ 8. The reference is the exact (f64) rotation of the
+    // same f32 coefficients by the f64 matrix whose rounding gave the f32 rotation; the
+    // error budget is the matrix rounding (≈ l·ε₃₂ per band) plus κ₂·ε₃₂ from the solve.
+    fn run<const N: usize>(seed: u64) -> f64 {
+        let mut rng = Rng::new(seed);
+        let mut worst: f64 = 0.0;
+        for _ in 0..60 {
+            let rm = quat_matrix(rng.quaternion());
+            let r32 = Rotation::<f32>::from_matrix(rm.map(|row| row.map(|v| v as f32))).unwrap();
+            let f32v = Sh::<f32, N>::from_array(core::array::from_fn(|_| rng.uniform() as f32));
+            let f = f32v.cast::<f64>();
+            for g32 in [
+                r32.rotate(&f32v),
+                r32.rotate_ivanic(&[f32v])[0],
+                r32.rotate_sampling(&[f32v])[0],
+            ] {
+                let g = g32.cast::<f64>();
+                for _ in 0..6 {
+                    let w = rng.direction();
+                    let e = (g.eval(dir(w)) - f.eval(dir(mul_t(&rm, w)))).abs();
+                    worst = worst.max(e / f.norm());
+                }
+            }
+        }
+        worst
+    }
+    let errs = [
+        run::<{ n(1) }>(1),
+        run::<{ n(2) }>(2),
+        run::<{ n(4) }>(4),
+        run::<{ n(6) }>(6),
+        run::<{ n(8) }>(8),
+    ];
+    println!(
+        "f32 L = 1, 2, 4, 6, 8: {:?}",
+        errs.map(|e| format!("{e:.2e}"))
+    );
+    for (e, l) in errs.iter().zip([1, 2, 4, 6, 8]) {
+        assert!(*e <= 1e-6, "L={l}: {e:e} ({errs:?})");
+    }
+}
+
+fn check_against_reference<const N: usize, const K: usize>(r: &Rotation<f64>, tol: f64) {
+    let reference = reference_blocks::<N>(&r.matrix3());
+    let s: ShRotation<f64, N, K> = r.matrix_sampling();
+    let i: ShRotation<f64, N, K> = r.matrix_ivanic();
+    for (l, d) in reference.iter().enumerate() {
+        let es = max_abs(s.band(l).unwrap(), d);
+        let ei = max_abs(i.band(l).unwrap(), d);
+        assert!(es <= tol && ei <= tol, "l={l}: sampling {es:e}, IR {ei:e}");
+    }
+}
+
+#[test]
+fn both_methods_match_quadrature_reference() {
+    // Quadrature with ≤ 13·26 nodes of products of O(1) values: rounding ≤ 1e-15 per entry;
+    // the methods' own error is κ·ε-sized. 2e-14 leaves a factor ~10 of margin.
+    let mut rng = Rng::new(99);
+    for _ in 0..6 {
+        let r = rotation(rng.quaternion());
+        check_against_reference::<{ n(4) }, { block_len(4) }>(&r, 2e-14);
+        check_against_reference::<{ n(12) }, { block_len(12) }>(&r, 2e-14);
+    }
+    // Sampling's stored tables go to band 16; check its top bands too.
+    let r = rotation(rng.quaternion());
+    check_against_reference::<{ n(16) }, { block_len(16) }>(&r, 3e-14);
+}
+
+#[test]
+fn special_rotations_match_reference() {
+    // 180° turns (about axes and a diagonal) and turns within 1e-7 rad of the identity.
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    let quats = [
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+        [0.0, s, s, 0.0],
+        [(1.0f64 - 2.5e-15).sqrt(), 5e-8, 0.0, 0.0],
+        [(1.0f64 - 1e-15).sqrt(), 1e-8, -2e-8, 2e-8],
+    ];
+    for q in quats {
+        let r = Rotation::from_quaternion(q[0], q[1], q[2], q[3]).unwrap();
+        check_against_reference::<{ n(8) }, { block_len(8) }>(&r, 2e-14);
+        check_against_reference::<{ n(12) }, { block_len(12) }>(&r, 2e-14);
+    }
+}
+
+fn blocks_product(a: &[f64], b: &[f64], w: usize) -> Vec<f64> {
+    let mut c = vec![0.0; w * w];
+    for i in 0..w {
+        for j in 0..w {
+            c[i * w + j] = (0..w).map(|k| a[i * w + k] * b[k * w + j]).sum();
+        }
+    }
+    c
+}
+
+fn identity(w: usize) -> Vec<f64> {
+    (0..w * w)
+        .map(|k| if k % (w + 1) == 0 { 1.0 } else { 0.0 })
+        .collect()
+}
+
+#[test]
+fn group_properties() {
+    const N: usize = n(12);
+    const K: usize = block_len(12);
+    let mut rng = Rng::new(7);
+    // Identity: exact, every method.
+    let f = random_sh::<N>(&mut rng);
+    let id = Rotation::<f64>::IDENTITY;
+    assert!(
+        id.rotate(&f) == f && id.rotate_ivanic(&[f])[0] == f && id.rotate_sampling(&[f])[0] == f
+    );
+    assert_eq!(id.matrix::<N, K>(), ShRotation::identity());
+    for _ in 0..5 {
+        let (r1, r2) = (rotation(rng.quaternion()), rotation(rng.quaternion()));
+        let axis = Direction::new(rng.uniform(), rng.uniform(), rng.uniform()).unwrap();
+        let theta = 3.0 * rng.uniform();
+        let fwd = Rotation::from_axis_angle(axis, theta).unwrap();
+        let back = Rotation::from_axis_angle(axis, -theta).unwrap();
+        for m in [Method::Sampling, Method::Ivanic] {
+            // R(θ) then R(−θ): orthogonal blocks with ‖f‖ ≈ 3.6 and κ·ε errors: 1e-13.
+            let rt = rotate(&back, &rotate(&fwd, &f, m), m);
+            assert!(max_abs(rt.as_array(), f.as_array()) <= 1e-13, "{m:?}");
+            // Parseval per band.
+            let g = rotate(&r1, &f, m);
+            for l in 0..=12 {
+                assert!(
+                    (g.band_energy(l) - f.band_energy(l)).abs()
+                        <= 1e-13 * f.band_energy(l).max(1.0)
+                );
+            }
+        }
+        for build in [
+            Rotation::matrix_sampling::<N, K>,
+            Rotation::matrix_ivanic::<N, K>,
+        ] {
+            let (d1, d2, d12) = (build(&r1), build(&r2), build(&(r1 * r2)));
+            let inv = build(&r1.inverse());
+            for l in 0..=12 {
+                let w = 2 * l + 1;
+                let (a, b, ab) = (
+                    d1.band(l).unwrap(),
+                    d2.band(l).unwrap(),
+                    d12.band(l).unwrap(),
+                );
+                // D(R1 R2) = D(R1) D(R2) and D orthogonal (DᵀD = I via D(Rᵀ) = D(R)ᵀ... checked
+                // directly as D(R)·D(R⁻¹) = I); sums of w ≤ 25 products of O(1): 1e-13.
+                assert!(
+                    max_abs(&blocks_product(a, b, w), ab) <= 1e-13,
+                    "composition l={l}"
+                );
+                let mut at = vec![0.0; w * w];
+                for i in 0..w {
+                    for j in 0..w {
+                        at[i * w + j] = a[j * w + i];
+                    }
+                }
+                assert!(
+                    max_abs(&blocks_product(&at, a, w), &identity(w)) <= 1e-13,
+                    "orthogonal l={l}"
+                );
+                assert!(
+                    max_abs(&blocks_product(a, inv.band(l).unwrap(), w), &identity(w)) <= 1e-13
+                );
+            }
+        }
+        // then = composition in application order.
+        let g1 = r2.rotate(&r1.rotate(&f));
+        let g2 = r1.then(&r2).rotate(&f);
+        assert!(max_abs(g1.as_array(), g2.as_array()) <= 1e-13);
+    }
+}
+
+#[test]
+fn channels_and_matrix_agree_with_single_vector() {
+    const N: usize = n(6);
+    let mut rng = Rng::new(3);
+    let r = rotation(rng.quaternion());
+    let rgb: [Sh<f64, N>; 3] = core::array::from_fn(|_| random_sh(&mut rng));
+    let together = r.rotate_channels(&rgb);
+    let m: ShRotation<f64, N, { block_len(6) }> = r.matrix();
+    let by_matrix = m.apply_channels(&rgb);
+    for c in 0..3 {
+        // Same operations in the same order per channel: bit-identical.
+        assert!(together[c] == r.rotate(&rgb[c]));
+        // A⁻¹(C f) against (A⁻¹C) f: rounding of two products of 13×13 sums, 1e-14.
+        assert!(max_abs(by_matrix[c].as_array(), together[c].as_array()) <= 1e-14);
+        let mut inplace = rgb[c];
+        r.rotate_in_place(&mut inplace);
+        assert!(inplace == together[c]);
+    }
+    // The recurrence's channel path (the default above SAMPLING_MAX_L_F64 = 8) shares the band
+    // matrices: bit-identical to one channel at a time.
+    let big: [Sh<f64, { n(12) }>; 3] = core::array::from_fn(|_| random_sh(&mut rng));
+    let together = r.rotate_channels(&big);
+    for c in 0..3 {
+        assert!(together[c] == r.rotate_ivanic(&[big[c]])[0]);
+        assert!(together[c] == r.rotate(&big[c]));
+    }
+}
+
+#[test]
+fn ivanic_high_band_limits() {
+    // The recurrence up to L = 64 (f64). Round trip R then Rᵀ (coefficients only): measured
+    // 3e-15·‖f‖ at L = 32 and 1.6e-12·‖f‖ at L = 64 (the recurrence's rounding grows past
+    // l ≈ 32, see `ivanic_orthogonality_up_to_64`); bounds 1e-13 and 5e-12. Rotate-then-evaluate: the
+    // evaluation itself is only good to ε·(l+1)²·√((2l+1)/4π) per value (≈ 3e-12 at l = 64,
+    // see `basis_into`), summed over a band's 129 values with |a| ≤ 1 against ‖a‖ ≈ 37: so the
+    // pointwise check is bounded by 1e-13 at L = 32 and 2e-11 at 64 (measured 6e-15, 4e-12).
+    fn run<const N: usize>(seed: u64) -> (f64, f64) {
+        let mut rng = Rng::new(seed);
+        let (mut trip, mut eval): (f64, f64) = (0.0, 0.0);
+        for _ in 0..3 {
+            let rm = quat_matrix(rng.quaternion());
+            let r = Rotation::from_matrix(rm).unwrap();
+            let f = random_sh::<N>(&mut rng);
+            let g = r.rotate_ivanic(&[f])[0];
+            let back = r.inverse().rotate_ivanic(&[g])[0];
+            trip = trip.max(max_abs(back.as_array(), f.as_array()) / f.norm());
+            for _ in 0..4 {
+                let w = rng.direction();
+                let e = (g.eval(dir(w)) - f.eval(dir(mul_t(&rm, w)))).abs();
+                eval = eval.max(e / f.norm());
+            }
+        }
+        (trip, eval)
+    }
+    let (t32, e32) = run::<{ n(32) }>(32);
+    let (t64, e64) = run::<{ n(64) }>(64);
+    println!("round trip {t32:e} {t64:e}, eval {e32:e} {e64:e}");
+    assert!(t32 <= 1e-13 && t64 <= 5e-12, "{t32:e} {t64:e}");
+    assert!(e32 <= 1e-13 && e64 <= 2e-11, "{e32:e} {e64:e}");
+    // Above the stored tables the sampling entry point hands the top bands to the recurrence.
+    let mut rng = Rng::new(20);
+    let r = rotation(rng.quaternion());
+    let f = random_sh::<{ n(20) }>(&mut rng);
+    let (a, b) = (r.rotate_sampling(&[f])[0], r.rotate_ivanic(&[f])[0]);
+    assert!(max_abs(a.as_array(), b.as_array()) <= 1e-13);
+}
+
+#[test]
+fn z_fast_path_agrees_with_general_path() {
+    const N: usize = n(16);
+    let mut rng = Rng::new(5);
+    for _ in 0..20 {
+        let f = random_sh::<N>(&mut rng);
+        let a = 4.0 * rng.uniform();
+        let fast = Rotation::rotate_z_with::<Libm, N>(a, &f).unwrap();
+        let general = Rotation::from_axis_angle(Direction::Z, a)
+            .unwrap()
+            .rotate_ivanic(&[f])[0];
+        // Both κ-free; 16 complex-power steps plus the recurrence's rounding: 1e-13·‖f‖.
+        assert!(max_abs(fast.as_array(), general.as_array()) <= 1e-13 * f.norm());
+        let sampled = Rotation::from_axis_angle(Direction::Z, a)
+            .unwrap()
+            .rotate_sampling(&[f])[0];
+        assert!(max_abs(fast.as_array(), sampled.as_array()) <= 1e-13 * f.norm());
+    }
+    // A quarter turn moves +x to +y: the lobe Y_11 ∝ x becomes Y_1,−1 ∝ y.
+    let mut f = Sh::<f64, 4>::zero();
+    f[3] = 1.0;
+    let g = Rotation::rotate_z_with::<Libm, 4>(std::f64::consts::FRAC_PI_2, &f).unwrap();
+    assert!((g[1] - 1.0).abs() < 1e-15 && g[3].abs() < 1e-15);
+    assert_eq!(
+        Rotation::rotate_z_with::<Libm, 4>(f64::NAN, &f),
+        Err(Error::NonFinite)
+    );
+}
+
+#[test]
+fn zonal_rotation_matches_closed_form() {
+    // f(ω) = Σ z_l √((2l+1)/4π) P_l(a·ω); rotated by R it is the same with axis R a. P_l by its
+    // own recurrence here. Rounding of a 9-term sum of O(1) values: 1e-14.
+    let mut rng = Rng::new(11);
+    let zonal: Vec<f64> = (0..=8).map(|_| rng.uniform()).collect();
+    let z = Zonal::<f64, 9>::from_array(core::array::from_fn(|l| zonal[l]));
+    for _ in 0..10 {
+        let r = rotation(rng.quaternion());
+        let a = rng.direction();
+        let g: Sh<f64, { n(8) }> = r.rotate_zonal(&z, dir(a));
+        let ra = r.apply(dir(a)).to_array();
+        for _ in 0..10 {
+            let w = rng.direction();
+            let t: f64 = (0..3).map(|k| ra[k] * w[k]).sum();
+            let (mut p0, mut p1) = (1.0, t);
+            let mut want = zonal[0] * (1.0 / (4.0 * std::f64::consts::PI)).sqrt();
+            for (l, &zl) in zonal.iter().enumerate().skip(1) {
+                want += zl * ((2 * l + 1) as f64 / (4.0 * std::f64::consts::PI)).sqrt() * p1;
+                let lf = l as f64;
+                (p0, p1) = (p1, ((2.0 * lf + 1.0) * t * p1 - lf * p0) / (lf + 1.0));
+            }
+            assert!(
+                (g.eval(dir(w)) - want).abs() <= 1e-14,
+                "{} {want}",
+                g.eval(dir(w))
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_input_gives_typed_errors() {
+    let id = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let mut m = id;
+    m[1][2] = f64::NAN;
+    assert_eq!(Rotation::from_matrix(m), Err(Error::NonFinite));
+    m[1][2] = f64::INFINITY;
+    assert_eq!(Rotation::from_matrix(m), Err(Error::NonFinite));
+    let scaled = id.map(|r| r.map(|v| v * 1.001));
+    assert_eq!(Rotation::from_matrix(scaled), Err(Error::NotOrthonormal));
+    let sheared = [[1.0, 1e-6, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    assert_eq!(Rotation::from_matrix(sheared), Err(Error::NotOrthonormal));
+    let reflection = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]];
+    assert_eq!(
+        Rotation::from_matrix(reflection),
+        Err(Error::NotProperRotation)
+    );
+    // Within the stated tolerance is accepted (f32: 256 ε ≈ 3e-5).
+    let near = [[1.0f32 + 1e-5, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    assert!(Rotation::from_matrix(near).is_ok());
+    let far = [[1.0f32 + 1e-4, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    assert_eq!(Rotation::from_matrix(far), Err(Error::NotOrthonormal));
+    assert_eq!(
+        Rotation::from_quaternion(1.0, 0.1, 0.0, 0.0),
+        Err(Error::NotUnitQuaternion)
+    );
+    assert_eq!(
+        Rotation::from_quaternion(0.0, 0.0, 0.0, 0.0),
+        Err(Error::NotUnitQuaternion)
+    );
+    assert_eq!(
+        Rotation::from_quaternion(f64::NAN, 0.0, 0.0, 0.0),
+        Err(Error::NonFinite)
+    );
+    assert_eq!(
+        Rotation::from_axis_angle(Direction::X, f64::INFINITY),
+        Err(Error::NonFinite)
+    );
+    // The quaternion and matrix constructors describe the same rotation.
+    let mut rng = Rng::new(1);
+    let q = rng.quaternion();
+    let a = Rotation::from_quaternion(q[0], q[1], q[2], q[3])
+        .unwrap()
+        .matrix3();
+    assert!(max_abs(a.as_flattened(), quat_matrix(q).as_flattened()) <= 1e-15);
+    // A lobe at d moves to R d: the rotated basis function peaks at R d.
+    let r = rotation(q);
+    let d = dir(rng.direction());
+    let g = r.rotate(&Sh::<f64, { n(3) }>::basis(d));
+    let rd = r.apply(d);
+    let peak = Sh::<f64, { n(3) }>::basis(d).eval(d);
+    assert!((g.eval(rd) - peak).abs() < 1e-13);
+}
+
+#[test]
+fn ivanic_orthogonality_up_to_64() {
+    // ‖D_lᵀD_l − I‖_max of the recurrence's blocks, f64. Measured over these rotations:
+    // ≤ 5e-14 up to l = 32, then growing about 1.2× per band (≈ 1e-12 at l = 48, ≈ 3e-11 at
+    // l = 64): the bounds are 1e-13 (l ≤ 32) and 1e-10 (l ≤ 64), a factor 2–3 above the
+    // measurements. The matrix (2.9 MB) is built on a thread with a large stack.
+    std::thread::Builder::new()
+        .stack_size(64 << 20)
+        .spawn(|| {
+            let mut rng = Rng::new(64);
+            for _ in 0..3 {
+                let r = rotation(rng.quaternion());
+                let m: Box<ShRotation<f64, { n(64) }, { block_len(64) }>> =
+                    Box::new(r.matrix_ivanic());
+                for l in (0..=64).step_by(4) {
+                    let w = 2 * l + 1;
+                    let a = m.band(l).unwrap();
+                    let mut at = vec![0.0; w * w];
+                    for i in 0..w {
+                        for j in 0..w {
+                            at[i * w + j] = a[j * w + i];
+                        }
+                    }
+                    let e = max_abs(&blocks_product(&at, a, w), &identity(w));
+                    let bound = if l <= 32 { 1e-13 } else { 1e-10 };
+                    assert!(e <= bound, "l={l}: {e:e}");
+                }
+            }
+        })
+        .unwrap()
+        .join()
+        .unwrap();
+}
