@@ -13,11 +13,9 @@ cd "$(dirname "$0")"
 unset RUSTFLAGS
 target=thumbv7em-none-eabihf
 sym=shkernel_nopanic_violation_a_panic_path_survived
-# Rotation: bounds checks survive in rotation/ivanic.rs (`band`), in `ShRotation::apply_channels`
-# / `apply_block` slicing and, since the lane-wise sampling code, in sampling.rs
-# (`rotated_band`: `dirs[3 * i + k]` with `dirs: [T; W3]` unrelated to `W`) — reported to the
-# lead. Remove each group from this list once it links.
-known_failing=${NOPANIC_KNOWN_FAILING-rotation-sampling rotation}
+# Empty: every group links (the rotation groups since their indexing was made provably in
+# range). Add a group here only for a panic path already reported and being fixed.
+known_failing=${NOPANIC_KNOWN_FAILING-}
 rustup target add "$target" >/dev/null 2>&1 || true
 
 passed=0

@@ -50,10 +50,14 @@ static SQRT_F32: [f32; SQRT_LEN] = {
     t
 };
 
-/// `√k` for `k ≤ 2·MAX_L`, correctly rounded in `f64` (and rounded once more for `f32`).
+/// `√k` for `k ≤ 2·MAX_L`, correctly rounded in `f64` (and rounded once more for `f32`); 0
+/// above (never reached: a checked look-up, so that no caller has a panic path).
 #[inline(always)]
 pub(crate) fn sqrt_int<T: Real>(k: usize) -> T {
-    T::pick(&SQRT_F32, &SQRT_F64)[k]
+    T::pick(&SQRT_F32, &SQRT_F64)
+        .get(k)
+        .copied()
+        .unwrap_or(T::ZERO)
 }
 
 /// Band `l ≥ 2` of the rotation matrix into `cur` (row-major `(2l+1)²`, `cur[(m+l)(2l+1) +
@@ -65,64 +69,86 @@ pub(crate) fn sqrt_int<T: Real>(k: usize) -> T {
 /// the row is a short linear combination of rows of `D^{l−1}` scaled by the `n`-part
 /// `1/√d(n)`: a vectorisable loop. The two edge columns use the `n = ±l` forms of `P`.
 pub(crate) fn band<T: Real>(l: usize, d1: &[T; 9], prev: &[T], cur: &mut [T]) {
+    // Out-of-contract calls (`l` outside `2..=64`, short buffers) write nothing: one check
+    // per band, and from here on every index below is provably in range, so the optimiser
+    // removes every bounds check (no panic path, see examples/nopanic).
+    if !(2..=(SQRT_LEN - 1) / 2).contains(&l) {
+        return;
+    }
     let w = 2 * l + 1;
     let wp = 2 * l - 1;
     let li = l as isize;
-    let prev = &prev[..wp * wp];
-    let cur = &mut cur[..w * w];
-    let r1 = |i: isize, j: isize| d1[((i + 1) * 3 + j + 1) as usize];
-    let row = |a: isize| &prev[(a + li - 1) as usize * wp..(a + li) as usize * wp];
+    let (Some(prev), Some(cur)) = (prev.get(..wp * wp), cur.get_mut(..w * w)) else {
+        return;
+    };
+    // Band-1 row `i` (`D¹[i][−1..=1]`); every call site passes a literal `i`.
+    let r1 = |i: isize| -> [T; 3] {
+        match i {
+            -1 => [d1[0], d1[1], d1[2]],
+            0 => [d1[3], d1[4], d1[5]],
+            _ => [d1[6], d1[7], d1[8]],
+        }
+    };
+    // Row `a` of `D^{l−1}` (`|a| < l`, so always present; an empty row otherwise).
+    let row = |a: isize| -> &[T] {
+        prev.chunks_exact(wp)
+            .nth((a + li - 1) as usize)
+            .unwrap_or(&[])
+    };
+    // `0 ≤ k ≤ 2l ≤ 128` at every call below (a checked look-up: the optimiser cannot follow
+    // that through the isize arithmetic; once per row or column, never per entry).
     let sq = |k: isize| sqrt_int::<T>(k as usize);
     let half = T::HALF;
     // 1/√d(n) for the interior columns n = 1−l..=l−1, and for the edges.
     let mut inv_d = [T::ZERO; SQRT_LEN];
-    for (j, v) in inv_d[..wp].iter_mut().enumerate() {
+    for (j, v) in inv_d.iter_mut().take(wp).enumerate() {
         let n = j as isize - li + 1;
         *v = T::ONE / (sq(li + n) * sq(li - n));
     }
     let inv_edge = T::ONE / (sq(2 * li) * sq(2 * li - 1));
-    for m in -li..=li {
+    for (m, out) in (-li..=li).zip(cur.chunks_exact_mut(w)) {
         let am = m.abs();
-        // Terms (band-1 row i, previous-band row a, factor c); unused slots keep c = 0 on a
-        // valid row so that every row runs the same branch-free five-term loop.
-        let mut terms = [(0isize, 0isize, T::ZERO); 5];
+        // Terms (band-1 row D¹[i], previous-band row a, factor c); unused slots keep c = 0 on
+        // a valid row so that every row runs the same branch-free five-term loop.
+        let mut terms = [(r1(0), 0isize, T::ZERO); 5];
         let mut used = 0;
-        let mut push = |i: isize, a: isize, c: T| {
-            terms[used] = (i, a, c);
+        let mut push = |i: [T; 3], a: isize, c: T| {
+            if let Some(t) = terms.get_mut(used) {
+                *t = (i, a, c);
+            }
             used += 1;
         };
         if am < li {
-            push(0, m, sq(li + m) * sq(li - m));
+            push(r1(0), m, sq(li + m) * sq(li - m));
         }
         let v = half * sq(li + am - 1) * sq(li + am);
         match m {
             0 => {
                 let v0 = -(sq(2) * v);
-                push(1, 1, v0);
-                push(-1, -1, v0);
+                push(r1(1), 1, v0);
+                push(r1(-1), -1, v0);
             }
-            1 => push(1, 0, v * sq(2)),
-            -1 => push(-1, 0, v * sq(2)),
+            1 => push(r1(1), 0, v * sq(2)),
+            -1 => push(r1(-1), 0, v * sq(2)),
             _ if m > 0 => {
-                push(1, m - 1, v);
-                push(-1, 1 - m, -v);
+                push(r1(1), m - 1, v);
+                push(r1(-1), 1 - m, -v);
             }
             _ => {
-                push(1, m + 1, v);
-                push(-1, -m - 1, v);
+                push(r1(1), m + 1, v);
+                push(r1(-1), -m - 1, v);
             }
         }
         if m != 0 && am + 1 < li {
             let wf = -half * sq(li - am - 1) * sq(li - am);
             if m > 0 {
-                push(1, m + 1, wf);
-                push(-1, -m - 1, wf);
+                push(r1(1), m + 1, wf);
+                push(r1(-1), -m - 1, wf);
             } else {
-                push(1, m - 1, wf);
-                push(-1, 1 - m, -wf);
+                push(r1(1), m - 1, wf);
+                push(r1(-1), 1 - m, -wf);
             }
         }
-        let out = &mut cur[(m + li) as usize * w..(m + li + 1) as usize * w];
         let rows = [
             row(terms[0].1),
             row(terms[1].1),
@@ -130,20 +156,29 @@ pub(crate) fn band<T: Real>(l: usize, d1: &[T; 9], prev: &[T], cur: &mut [T]) {
             row(terms[3].1),
             row(terms[4].1),
         ];
-        // Edge columns n = −l (out[0]) and n = l (out[w−1]).
+        // Edge columns n = −l (first) and n = l (last); `out` has `w ≥ 5` entries.
+        let Some((out_lo, rest)) = out.split_first_mut() else {
+            continue;
+        };
+        let Some((out_hi, out_mid)) = rest.split_last_mut() else {
+            continue;
+        };
         let (mut lo, mut hi) = (T::ZERO, T::ZERO);
-        for (&(i, _, c), ra) in terms.iter().zip(&rows) {
-            let (first, last) = (ra[0], ra[wp - 1]);
-            hi += c * (r1(i, 1) * last - r1(i, -1) * first);
-            lo += c * (r1(i, 1) * first + r1(i, -1) * last);
+        for (&(r, _, c), ra) in terms.iter().zip(&rows) {
+            if let (Some(&first), Some(&last)) = (ra.first(), ra.last()) {
+                hi += c * (r[2] * last - r[0] * first);
+                lo += c * (r[2] * first + r[0] * last);
+            }
         }
-        out[0] = lo * inv_edge;
-        out[w - 1] = hi * inv_edge;
-        let k: [T; 5] = core::array::from_fn(|t| terms[t].2 * r1(terms[t].0, 0));
+        *out_lo = lo * inv_edge;
+        *out_hi = hi * inv_edge;
+        let k: [T; 5] = core::array::from_fn(|t| terms[t].2 * terms[t].0[1]);
         let [ra, rb, rc, rd, re] = rows;
-        for (j, o) in out[1..w - 1].iter_mut().enumerate() {
-            let acc = k[0] * ra[j] + k[1] * rb[j] + k[2] * rc[j] + k[3] * rd[j] + k[4] * re[j];
-            *o = acc * inv_d[j];
+        // Interior columns: one zip over the `wp` entries of every operand, no index.
+        let ops = ra.iter().zip(rb).zip(rc).zip(rd).zip(re).zip(&inv_d);
+        for (o, (((((&a, &b), &c), &d), &e), &id)) in out_mid.iter_mut().zip(ops) {
+            let acc = k[0] * a + k[1] * b + k[2] * c + k[3] * d + k[4] * e;
+            *o = acc * id;
         }
     }
 }

@@ -439,12 +439,15 @@ impl<T: Real> Rotation<T> {
             if l >= from {
                 let w = 2 * l + 1;
                 let off = l * l;
+                // `(2l+1)² ≤ 4N` and `(l+1)² ≤ N` for `l ≤ L`, so the `get`s always succeed:
+                // checked once per band and channel, not per entry, and no panic path.
+                let Some(d) = cur.get(..w * w) else { break };
                 for (fc, gc) in f.iter().zip(g.iter_mut()) {
-                    apply_block(
-                        &cur[..w * w],
-                        &fc.coeffs[off..off + w],
-                        &mut gc.coeffs[off..off + w],
-                    );
+                    if let (Some(x), Some(out)) =
+                        (fc.coeffs.get(off..off + w), gc.coeffs.get_mut(off..off + w))
+                    {
+                        apply_block(d, x, out);
+                    }
                 }
             }
             core::mem::swap(&mut prev, &mut cur);
@@ -563,8 +566,11 @@ impl<T: Real, const N: usize, const K: usize> ShRotation<T, N, K> {
         let mut blocks = [T::ZERO; K];
         for l in 0..=Sh::<T, N>::L {
             let w = 2 * l + 1;
-            for a in 0..w {
-                blocks[block_offset(l) + a * (w + 1)] = T::ONE;
+            // The diagonal of the block: every (w+1)-th of its w² entries.
+            if let Some(block) = blocks.get_mut(block_offset(l)..block_len(l)) {
+                for d in block.iter_mut().step_by(w + 1) {
+                    *d = T::ONE;
+                }
             }
         }
         Self { blocks }
@@ -582,10 +588,18 @@ impl<T: Real, const N: usize, const K: usize> ShRotation<T, N, K> {
 
     /// Fill bands `from..=L` by the recurrence (band `from − 1` must be present).
     fn ivanic_from(&mut self, from: usize) {
-        let d1: [T; 9] = core::array::from_fn(|k| self.blocks[1 + k]);
+        // Every block of bands `≤ L` lies inside `blocks` (`K = block_len(L)`): the checked
+        // splits always succeed, once per band, and leave no panic path.
+        let Some(Ok(d1)) = self.blocks.get(1..10).map(<[T; 9]>::try_from) else {
+            return;
+        };
         for l in from..=Sh::<T, N>::L {
-            let (head, tail) = self.blocks.split_at_mut(block_offset(l));
-            ivanic::band(l, &d1, &head[block_offset(l - 1)..], tail);
+            let Some((head, tail)) = self.blocks.split_at_mut_checked(block_offset(l)) else {
+                return;
+            };
+            if let Some(prev) = head.get(block_offset(l - 1)..) {
+                ivanic::band(l, &d1, prev, tail);
+            }
         }
     }
 
@@ -617,11 +631,15 @@ impl<T: Real, const N: usize, const K: usize> ShRotation<T, N, K> {
         for (fc, gc) in f.iter().zip(g.iter_mut()) {
             for l in 0..=Sh::<T, N>::L {
                 let (o, w) = (l * l, 2 * l + 1);
-                apply_block(
-                    &self.blocks[block_offset(l)..block_len(l)],
-                    &fc.coeffs[o..o + w],
-                    &mut gc.coeffs[o..o + w],
-                );
+                // In range for every `l ≤ L` (`K = block_len(L)`, `N = (L+1)²`): one check
+                // per band, not per entry, and no panic path.
+                if let (Some(d), Some(x), Some(out)) = (
+                    self.blocks.get(block_offset(l)..block_len(l)),
+                    fc.coeffs.get(o..o + w),
+                    gc.coeffs.get_mut(o..o + w),
+                ) {
+                    apply_block(d, x, out);
+                }
             }
         }
         g

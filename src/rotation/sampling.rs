@@ -43,21 +43,23 @@ fn rotated_band<
     dirs: &[T; W3],
     cols: &mut [[T; W]; W],
 ) {
+    // Lanes `0..W` from the directions (`W3 = 3W`: `chunks_exact(3)` yields exactly `W`
+    // chunks, and the zip stops there), the padding lanes `W..PW` `+z`. Iterating the two
+    // exact-size arrays together keeps every access in range without an index check.
     let q = |a: usize| -> [T; PW] {
-        core::array::from_fn(|i| {
-            if i < W {
-                r[0][a] * dirs[3 * i] + r[1][a] * dirs[3 * i + 1] + r[2][a] * dirs[3 * i + 2]
-            } else if a == 2 {
-                T::ONE
-            } else {
-                T::ZERO
-            }
-        })
+        let mut out = [if a == 2 { T::ONE } else { T::ZERO }; PW];
+        for (o, p) in out.iter_mut().zip(dirs.chunks_exact(3)) {
+            *o = r[0][a] * p[0] + r[1][a] * p[1] + r[2][a] * p[2];
+        }
+        out
     };
     let off = L * L;
     basis_lanes::<T, NL, PW>(q(0), q(1), q(2), |i, v| {
         if let Some(col) = i.checked_sub(off).and_then(|n| cols.get_mut(n)) {
-            col.copy_from_slice(&v[..W]);
+            // The first `W ≤ PW` lanes: the zip over `[T; W]` and `[T; PW]` stops at `W`.
+            for (c, &y) in col.iter_mut().zip(&v) {
+                *c = y;
+            }
         }
     });
 }
@@ -128,7 +130,9 @@ impl<T: Real> Band<T> for Matrix<'_, T> {
         let mut cols = [[T::ZERO; W]; W];
         rotated_band::<T, L, W, W3, NL, PW>(self.r, dirs, &mut cols);
         let off = super::block_offset(L);
-        let d = &mut self.blocks[off..off + W * W];
+        let Some(d) = self.blocks.get_mut(off..off + W * W) else {
+            return;
+        };
         for (arow, drow) in ainv.chunks_exact(W).zip(d.chunks_exact_mut(W)) {
             for (dm, col) in drow.iter_mut().zip(&cols) {
                 *dm = dot(arow, col);
