@@ -9,7 +9,9 @@ mod common;
 
 use std::hint::black_box;
 
-use common::{basis_call, bench_floor, directions, group, raw_call, test_function};
+use common::{
+    basis_call_dir, bench_floor, directions, eval_call_dir, group, raw_call_arr, test_function,
+};
 use criterion::measurement::WallTime;
 use criterion::{
     criterion_group, criterion_main, BenchmarkGroup, BenchmarkId, Criterion, Throughput,
@@ -19,11 +21,6 @@ use sphrs::{Coordinates, HarmonicsSet, RealSH, SphrsFloat};
 
 /// Directions cycled through by every timed call, so nothing can be hoisted out of the loop.
 const DIRS: usize = 64;
-
-#[inline(never)]
-fn eval_call<T: Real, const N: usize>(f: &Sh<T, N>, d: Direction<T>) -> T {
-    f.eval(d)
-}
 
 #[inline(never)]
 fn sphrs_call<T: SphrsFloat>(set: &HarmonicsSet<T, RealSH>, d: [T; 3]) -> Vec<T> {
@@ -71,7 +68,7 @@ fn basis_group<T: Real + SphrsFloat>(c: &mut Criterion) {
             g.bench_function(BenchmarkId::new("shkernel", $l), |b| {
                 b.iter(|| {
                     k = (k + 1) % DIRS;
-                    basis_call(black_box(dirs[k]), black_box(&mut out))
+                    basis_call_dir(dirs[k], black_box(&mut out))
                 })
             });
             if sphrs_agrees::<T, $n>(&dirs) {
@@ -107,7 +104,7 @@ fn function_group<T: Real>(c: &mut Criterion) {
             g.bench_function(BenchmarkId::new("shkernel", $l), |b| {
                 b.iter(|| {
                     k = (k + 1) % DIRS;
-                    eval_call(black_box(&f), black_box(dirs[k]))
+                    eval_call_dir(&f, dirs[k])
                 })
             });
         }};
@@ -158,7 +155,7 @@ fn raw_bench<T: Real, M: Math<T>, const N: usize>(
     g.bench_function(BenchmarkId::new(M::NAME, Sh::<T, N>::L), |b| {
         b.iter(|| {
             k = (k + 1) % DIRS;
-            raw_call::<T, M, N>(black_box(raw[k]), black_box(&mut out))
+            raw_call_arr::<T, M, N>(raw[k], black_box(&mut out))
         })
     });
 }

@@ -26,7 +26,7 @@ use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use common::{basis_call, directions, floor, floor_args, raw_call};
+use common::{basis_call_dir, directions, eval_call_dir, floor, floor_args, raw_call_arr};
 use reference::{read_reference, Record};
 use shkernel::project::{texel_direction, Face};
 use shkernel::rotation::block_len;
@@ -196,13 +196,13 @@ where
     // All coefficients at one direction.
     let mut err = 0.0f64;
     for (d, r) in dirs.iter().zip(&refs) {
-        basis_call(*d, &mut out);
+        basis_call_dir(*d, &mut out);
         err = err.max(max_err(&out, r));
     }
     let mut k = 0;
     let t = ctx.time::<T, N>(|| {
         k = (k + 1) % TIMED;
-        basis_call(black_box(timed[k]), black_box(&mut out));
+        basis_call_dir(timed[k], black_box(&mut out));
     });
     ctx.push::<T, N>("eval basis", "-", "-", "-", t, err, None);
 
@@ -221,7 +221,7 @@ where
         .fold(0.0, f64::max);
     let t = ctx.time::<T, N>(|| {
         k = (k + 1) % TIMED;
-        black_box(black_box(&f).eval(black_box(timed[k])));
+        black_box(eval_call_dir(&f, timed[k]));
     });
     ctx.push::<T, N>("eval function", "-", "-", "-", t, err, None);
 
@@ -282,7 +282,7 @@ fn raw_rows<T: Real, M: Math<T>, const N: usize>(ctx: &mut Ctx, recs: &[Record])
         .iter()
         .zip(recs)
         .map(|(v, r)| {
-            raw_call::<T, M, N>(*v, &mut out);
+            raw_call_arr::<T, M, N>(*v, &mut out);
             max_err(&out, &r.values[..N])
         })
         .fold(0.0, f64::max);
@@ -293,7 +293,7 @@ fn raw_rows<T: Real, M: Math<T>, const N: usize>(ctx: &mut Ctx, recs: &[Record])
     let mut k = 0;
     let t = ctx.time::<T, N>(|| {
         k = (k + 1) % TIMED;
-        raw_call::<T, M, N>(black_box(timed[k]), black_box(&mut out));
+        raw_call_arr::<T, M, N>(timed[k], black_box(&mut out));
     });
     ctx.push::<T, N>("eval normalise+basis", M::NAME, "-", "-", t, err, None);
 }

@@ -52,18 +52,58 @@ pub fn bench_floor<T: Real, const N: usize>(g: &mut BenchmarkGroup<'_, WallTime>
     });
 }
 
-/// All `Y_lm` at `d` behind a call boundary, like the floor (so both pay one call).
+/// All `Y_lm` at the unit vector `(x, y, z)` behind a call boundary, like the floor (so both
+/// pay one call).
+///
+/// The components arrive as three scalars, in registers, as the floor's arguments do. Passing
+/// the `Direction` itself would pass it through memory (a 12- or 24-byte aggregate goes by
+/// pointer in Rust's ABI), and the bench's `black_box` copy is stored in 4-byte pieces that the
+/// kernel's vectorised 8- or 16-byte loads cannot take from the store buffer: a
+/// store-forwarding stall of ≈ 12 cycles per call that measured 10.8 ns against 3.7 ns at
+/// `L = 2` (f32) and is an artefact of the wrapper, not of the kernel (inlined into a caller,
+/// as it is in real use, the direction never leaves registers).
 #[inline(never)]
-pub fn basis_call<T: Real, const N: usize>(d: Direction<T>, out: &mut [T; N]) {
-    basis_into(d, out);
+pub fn basis_call<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
+    basis_into(Direction::new_unchecked(x, y, z), out);
 }
 
-/// Normalise a raw vector with backend `M`, then all `Y_lm`, behind a call boundary.
+/// [`basis_call`] for a direction.
+#[inline(always)]
+pub fn basis_call_dir<T: Real, const N: usize>(d: Direction<T>, out: &mut [T; N]) {
+    basis_call(black_box(d.x()), black_box(d.y()), black_box(d.z()), out);
+}
+
+/// Evaluate `f` at the unit vector `(x, y, z)` behind a call boundary (the components in
+/// registers, see [`basis_call`]).
 #[inline(never)]
-pub fn raw_call<T: Real, M: Math<T>, const N: usize>(v: [T; 3], out: &mut [T; N]) {
-    if let Ok(d) = Direction::new_with::<M>(v[0], v[1], v[2]) {
+pub fn eval_call<T: Real, const N: usize>(f: &Sh<T, N>, x: T, y: T, z: T) -> T {
+    f.eval(Direction::new_unchecked(x, y, z))
+}
+
+/// [`eval_call`] for a direction.
+#[inline(always)]
+pub fn eval_call_dir<T: Real, const N: usize>(f: &Sh<T, N>, d: Direction<T>) -> T {
+    eval_call(
+        black_box(f),
+        black_box(d.x()),
+        black_box(d.y()),
+        black_box(d.z()),
+    )
+}
+
+/// Normalise a raw vector with backend `M`, then all `Y_lm`, behind a call boundary (the
+/// components in registers, see [`basis_call`]).
+#[inline(never)]
+pub fn raw_call<T: Real, M: Math<T>, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
+    if let Ok(d) = Direction::new_with::<M>(x, y, z) {
         basis_into(d, out);
     }
+}
+
+/// [`raw_call`] for a raw vector.
+#[inline(always)]
+pub fn raw_call_arr<T: Real, M: Math<T>, const N: usize>(v: [T; 3], out: &mut [T; N]) {
+    raw_call::<T, M, N>(black_box(v[0]), black_box(v[1]), black_box(v[2]), out);
 }
 
 /// A fixed function with every coefficient non-zero, `a_i = 1/(1+i)`.
