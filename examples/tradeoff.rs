@@ -3,7 +3,8 @@
 //!
 //! One row per configuration (operation × L × precision × backend × method × summation): the
 //! median time per operation in ns and as a multiple of the floor kernel (one multiply-add and
-//! store per coefficient, `benches/common`) timed in the same run, and the error against an
+//! store per coefficient, `benches/common`; for rotations one per band-matrix entry,
+//! `Σ(2l+1)²`) timed in the same run, and the error against an
 //! independent reference:
 //! * evaluation: max abs error against the mpmath reference values in `tests/data` (60+ digits,
 //!   a different algorithm), over its raw input triples normalised by the row's backend;
@@ -396,6 +397,8 @@ where
     Rotation::from_quaternion(q[0], q[1], q[2], q[3]).expect("unit quaternion")
 }
 
+/// Rotation rows are timed against the floor at `K = Σ_{l≤L}(2l+1)²` outputs, one per
+/// band-matrix entry (as `benches/rotation.rs` does): a rotation's natural unit of work.
 fn rotation_rows<T: Real, const N: usize, const K: usize>(ctx: &mut Ctx)
 where
     Libm: Math<T>,
@@ -420,7 +423,7 @@ where
         };
         let [g] = rot(&[f]);
         let err = err_of(&g);
-        let t = ctx.time::<T, N>(|| {
+        let t = ctx.time::<T, K>(|| {
             black_box(rot(black_box(&[f])));
         });
         ctx.push::<T, N>("rotate 1 vector", "-", method, "-", t, err, None);
@@ -437,7 +440,7 @@ where
             .zip([1.0, 0.5, -0.25])
             .map(|(g, sc)| (g.cast::<f64>() - want * sc).norm_squared().sqrt() / (norm * sc.abs()))
             .fold(0.0, f64::max);
-        let t = ctx.time::<T, N>(|| {
+        let t = ctx.time::<T, K>(|| {
             black_box(rgb_rot(black_box(&rgb)));
         });
         ctx.push::<T, N>("rotate RGB", "-", method, "-", t, err, None);
@@ -450,11 +453,11 @@ where
         };
         let m = build();
         let err = err_of(&m.apply(&f));
-        let t = ctx.time::<T, N>(|| {
+        let t = ctx.time::<T, K>(|| {
             black_box(build());
         });
         ctx.push::<T, N>("rotation matrix build", "-", method, "-", t, err, None);
-        let t = ctx.time::<T, N>(|| {
+        let t = ctx.time::<T, K>(|| {
             black_box(black_box(&m).apply(black_box(&f)));
         });
         ctx.push::<T, N>("rotation matrix apply", "-", method, "-", t, err, None);

@@ -59,12 +59,21 @@ impl<T: Real> Direction<T> {
         if !(x.is_finite() && y.is_finite() && z.is_finite()) {
             return Err(Error::NonFinite);
         }
-        let m = x.abs().max(y.abs()).max(z.abs());
+        // Compare-and-select rather than `max`: the inputs are finite here, and `max` is a
+        // library call (`fmaxf`) on cores without a min/max instruction (Cortex-M4F).
+        let larger = |a: T, b: T| if a > b { a } else { b };
+        let m = larger(larger(x.abs(), y.abs()), z.abs());
         if m == T::ZERO {
             return Err(Error::ZeroVector);
         }
+        // Scale by 2^e, e = −exponent(m), so the largest component lands in [1, 2): as two
+        // factors 2^(e/2)·2^(e − e/2), each in the normal range for every finite non-zero m
+        // (|e| ≤ 1074), computed once for the three components. Each product is exact unless
+        // it is subnormal, i.e. unless that component is below 2^−126 (f32) of the largest,
+        // where it is far below the rounding of the norm and of every Y_lm.
         let e = -m.exponent();
-        let (x, y, z) = (x.scale_pow2(e), y.scale_pow2(e), z.scale_pow2(e));
+        let (f1, f2) = (T::pow2(e / 2), T::pow2(e - e / 2));
+        let (x, y, z) = (x * f1 * f2, y * f1 * f2, z * f1 * f2);
         let inv = M::inv_sqrt(x * x + y * y + z * z);
         Ok(Self {
             x: x * inv,

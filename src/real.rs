@@ -92,6 +92,9 @@ pub trait Real:
     /// `self · 2^e`, exact whenever the result is a normal number (done in steps so that
     /// neither the factor nor an intermediate overflows).
     fn scale_pow2(self, e: i32) -> Self;
+    /// `2^k`, exact, for `k` in the normal exponent range (`−126 ≤ k ≤ 127` in `f32`,
+    /// `−1022 ≤ k ≤ 1023` in `f64`); outside it the bits are meaningless (no panic).
+    fn pow2(k: i32) -> Self;
     /// The binary exponent `e` with `2^e ≤ |self| < 2^(e+1)`, for any finite non-zero value
     /// including subnormals.
     fn exponent(self) -> i32;
@@ -174,6 +177,10 @@ macro_rules! impl_real {
                 }
                 v
             }
+            #[inline(always)]
+            fn pow2(k: i32) -> Self {
+                $t::from_bits(((k + $bias) as $bits) << ($mant - 1))
+            }
             #[inline]
             fn exponent(self) -> i32 {
                 let bits = self.abs().to_bits();
@@ -236,5 +243,16 @@ mod tests {
         assert_eq!(1.0f64.scale_pow2(-1074), 5e-324);
         assert_eq!(3.0f64.scale_pow2(-1000).scale_pow2(1000), 3.0);
         assert_eq!(3.0f32.scale_pow2(200), f32::INFINITY);
+    }
+
+    #[test]
+    fn pow2_is_exact_over_the_normal_range() {
+        // powi of 2 is exact in f64 over this range, and every 2^k here is an f32 / f64 normal.
+        for k in -126..=127 {
+            assert_eq!(<f32 as Real>::pow2(k) as f64, 2f64.powi(k), "{k}");
+        }
+        for k in -1022..=1023 {
+            assert_eq!(<f64 as Real>::pow2(k), 2f64.powi(k), "{k}");
+        }
     }
 }
