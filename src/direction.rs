@@ -59,10 +59,7 @@ impl<T: Real> Direction<T> {
         if !(x.is_finite() && y.is_finite() && z.is_finite()) {
             return Err(Error::NonFinite);
         }
-        // Compare-and-select rather than `max`: the inputs are finite here, and `max` is a
-        // library call (`fmaxf`) on cores without a min/max instruction (Cortex-M4F).
-        let larger = |a: T, b: T| if a > b { a } else { b };
-        let m = larger(larger(x.abs(), y.abs()), z.abs());
+        let m = x.abs().max(y.abs()).max(z.abs());
         if m == T::ZERO {
             return Err(Error::ZeroVector);
         }

@@ -148,13 +148,24 @@ macro_rules! impl_real {
             fn is_nan(self) -> bool {
                 $t::is_nan(self)
             }
+            // Compare-and-select with `f32::max`'s NaN rule (a NaN argument yields the other)
+            // rather than `f32::max` itself, which is a library call (`fmaxf`, `fminf`) on cores
+            // without a min/max instruction such as the Cortex-M4F.
             #[inline(always)]
             fn max(self, other: Self) -> Self {
-                $t::max(self, other)
+                if self > other || other.is_nan() {
+                    self
+                } else {
+                    other
+                }
             }
             #[inline(always)]
             fn min(self, other: Self) -> Self {
-                $t::min(self, other)
+                if self < other || other.is_nan() {
+                    self
+                } else {
+                    other
+                }
             }
             #[inline]
             fn scale_pow2(self, e: i32) -> Self {
@@ -253,6 +264,43 @@ mod tests {
         }
         for k in -1022..=1023 {
             assert_eq!(<f64 as Real>::pow2(k), 2f64.powi(k), "{k}");
+        }
+    }
+
+    #[test]
+    fn max_min_follow_the_std_nan_rule() {
+        let vals = [
+            -2.0f32,
+            -0.5,
+            0.0,
+            1.0,
+            3.5,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+        ];
+        for &a in &vals {
+            for &b in &vals {
+                let (m, n) = (Real::max(a, b), Real::min(a, b));
+                assert!(
+                    m == a.max(b) || (m.is_nan() && a.max(b).is_nan()),
+                    "max {a} {b}"
+                );
+                assert!(
+                    n == a.min(b) || (n.is_nan() && a.min(b).is_nan()),
+                    "min {a} {b}"
+                );
+                let (a, b) = (a as f64, b as f64);
+                let (m, n) = (Real::max(a, b), Real::min(a, b));
+                assert!(
+                    m == a.max(b) || (m.is_nan() && a.max(b).is_nan()),
+                    "max {a} {b}"
+                );
+                assert!(
+                    n == a.min(b) || (n.is_nan() && a.min(b).is_nan()),
+                    "min {a} {b}"
+                );
+            }
         }
     }
 }
