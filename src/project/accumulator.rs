@@ -113,14 +113,18 @@ fn headroom<T: Real, const C: usize>(magnitude: T, value: &[T; C], weight: T) ->
 const BLOCK: usize = 256;
 
 /// Neumaier's step: add `x` to `s`, carrying the rounding error into `c`.
+///
+/// The error `e = (s + x) − fl(s + x)` is computed by Knuth's branch-free TwoSum (six
+/// additions, exact for any two finite operands whose sum does not overflow) instead of
+/// Neumaier's `|s| ≥ |x|` test and Fast2Sum: the same `e` bit for bit — both are the exact,
+/// representable rounding error — without a comparison and a branch per coefficient, which cost
+/// most of a sample on a Cortex-M4F and keep the x86 loop from vectorising.
 #[inline(always)]
 fn neumaier<T: Real>(s: &mut T, c: &mut T, x: T) {
     let t = *s + x;
-    *c += if s.abs() >= x.abs() {
-        (*s - t) + x
-    } else {
-        (x - t) + *s
-    };
+    let xp = t - *s;
+    let sp = t - xp;
+    *c += (*s - sp) + (x - xp);
     *s = t;
 }
 
@@ -336,5 +340,44 @@ impl<T: Real, const N: usize, const C: usize> core::fmt::Debug for Accumulator<T
 impl<T: Real, const N: usize, const C: usize> Default for Accumulator<T, N, C> {
     fn default() -> Self {
         Self::new(Summation::default())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::neumaier;
+
+    /// The branch-free step carries exactly the error Neumaier's branchy Fast2Sum form carries,
+    /// over operands spread across 120 binary orders of magnitude, both signs, and exact ties.
+    #[test]
+    fn twosum_step_equals_neumaier_fast2sum() {
+        fn fast2sum(s: f32, x: f32) -> f32 {
+            let t = s + x;
+            if s.abs() >= x.abs() {
+                (s - t) + x
+            } else {
+                (x - t) + s
+            }
+        }
+        // xorshift: a fixed stream of bit patterns turned into finite floats of any exponent
+        let mut state = 0x9e37_79b9_u32;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            let mant = state & 0x007f_ffff;
+            let exp = 67 + (state >> 24) % 120; // 2^-60 .. 2^60
+            let sign = (state >> 23 & 1) << 31;
+            f32::from_bits(sign | exp << 23 | mant)
+        };
+        for _ in 0..200_000 {
+            let (s, x) = (next(), next());
+            for (s, x) in [(s, x), (s, -s), (s, s), (s, x * 1e-7), (x * 1e-7, s)] {
+                let (mut a, mut c) = (s, 0.0f32);
+                neumaier(&mut a, &mut c, x);
+                assert_eq!(a, s + x);
+                assert_eq!(c.to_bits(), fast2sum(s, x).to_bits(), "{s:e} + {x:e}");
+            }
+        }
     }
 }
