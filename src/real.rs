@@ -269,6 +269,10 @@ mod tests {
 
     #[test]
     fn max_min_follow_the_std_nan_rule() {
+        // Equal, or both NaN (the rule: a NaN argument yields the other one).
+        fn same<T: Real>(a: T, b: T) -> bool {
+            a == b || (a.is_nan() && b.is_nan())
+        }
         let vals = [
             -2.0f32,
             -0.5,
@@ -281,25 +285,11 @@ mod tests {
         ];
         for &a in &vals {
             for &b in &vals {
-                let (m, n) = (Real::max(a, b), Real::min(a, b));
-                assert!(
-                    m == a.max(b) || (m.is_nan() && a.max(b).is_nan()),
-                    "max {a} {b}"
-                );
-                assert!(
-                    n == a.min(b) || (n.is_nan() && a.min(b).is_nan()),
-                    "min {a} {b}"
-                );
+                assert!(same(Real::max(a, b), a.max(b)), "max {a} {b}");
+                assert!(same(Real::min(a, b), a.min(b)), "min {a} {b}");
                 let (a, b) = (a as f64, b as f64);
-                let (m, n) = (Real::max(a, b), Real::min(a, b));
-                assert!(
-                    m == a.max(b) || (m.is_nan() && a.max(b).is_nan()),
-                    "max {a} {b}"
-                );
-                assert!(
-                    n == a.min(b) || (n.is_nan() && a.min(b).is_nan()),
-                    "min {a} {b}"
-                );
+                assert!(same(Real::max(a, b), a.max(b)), "max {a} {b}");
+                assert!(same(Real::min(a, b), a.min(b)), "min {a} {b}");
             }
         }
     }
