@@ -263,7 +263,7 @@ fn channels_and_matrix_agree_with_single_vector() {
         r.rotate_in_place(&mut inplace);
         assert!(inplace == together[c]);
     }
-    // The recurrence's channel path (the default above SAMPLING_MAX_L_F64 = 8) shares the band
+    // The recurrence's channel path (the default above SAMPLING_MAX_L_F64 = 10) shares the band
     // matrices: bit-identical to one channel at a time.
     let big: [Sh<f64, { n(12) }>; 3] = core::array::from_fn(|_| random_sh(&mut rng));
     let together = r.rotate_channels(&big);

@@ -50,7 +50,7 @@ fn ab(l: usize, m: usize) -> (Dd, Dd) {
     )
 }
 
-fn lit(v: Dd) -> String {
+pub(crate) fn lit(v: Dd) -> String {
     let s = format!("{:?}", v.f64());
     if s.contains('.') || s.contains('e') {
         s
@@ -79,7 +79,7 @@ pub fn source(lmax: usize) -> String {
 
 /// The coefficients `d_j` of `Q̄_l^m(z) = Σ_j d_j z^j` (unit sphere), for `l = m..=lmax`,
 /// by the normalised recurrence run on coefficient arrays in double-double.
-fn column(m: usize, lmax: usize) -> Vec<Vec<Dd>> {
+pub(crate) fn column(m: usize, lmax: usize) -> Vec<Vec<Dd>> {
     let mut q: Vec<Vec<Dd>> = vec![vec![diag(m)]];
     if lmax > m {
         let k1 = sq(2 * m as i64 + 3, 1) * diag(m);
@@ -101,7 +101,7 @@ fn column(m: usize, lmax: usize) -> Vec<Vec<Dd>> {
 }
 
 /// Lift `Σ_j d_j z^j` (degree `deg`, one parity) to `z^p Σ_k c_k t^k u^(n−k)`.
-fn homogeneous(d: &[Dd], deg: usize) -> Vec<Dd> {
+pub(crate) fn homogeneous(d: &[Dd], deg: usize) -> Vec<Dd> {
     let (n, p) = (deg / 2, deg % 2);
     let mut c = vec![Dd::new(0.0); n + 1];
     for j in 0..=n {

@@ -463,16 +463,145 @@ fn array(s: &mut String, doc: &str, name: &str, ty: &str, vals: &[f64], per_row:
     writeln!(s, "];").unwrap();
 }
 
-/// The lane count a band's `n` directions are evaluated in: `n` rounded up to a multiple of 4
-/// (whole SIMD registers, no scalar tail) when that adds at most a quarter more lanes, else `n`
-/// (measured: padding 5 directions to 8 costs more than the tail it saves).
-fn lanes(n: usize) -> usize {
-    let padded = n.div_ceil(4) * 4;
-    if 4 * (padded - n) <= n {
-        padded
-    } else {
-        n
+/// Bands with generated straight-line evaluation (`BandL`, below); the stored bands above it
+/// evaluate by the crate's recurrence (`Recur`). The same limit as the unrolled evaluation.
+pub const MAX_POLY_L: usize = crate::eval::MAX_UNROLLED_L;
+
+/// `Q̄_l^m` of band `l` for `m = 0..=l` in the homogeneous form of `codegen/src/eval.rs`:
+/// `(c_k)` of `z^p Σ_k c_k t^k u^(n−k)` and `p`.
+fn band_columns(l: usize) -> Vec<(Vec<Dd>, usize)> {
+    (0..=l)
+        .map(|m| {
+            let deg = l - m;
+            let col = crate::eval::column(m, l);
+            (crate::eval::homogeneous(&col[deg], deg), deg % 2)
+        })
+        .collect()
+}
+
+/// `Σ_k c_k t^k u^(n−k)` by Horner in `t` with the `u` powers, as `codegen/src/eval.rs` writes
+/// it; with `monic`, divided by `c_n` (the caller folds `c_n` into its scalar factor), and
+/// `None` when that leaves the constant 1.
+fn horner(c: &[Dd], monic: bool) -> Option<String> {
+    let n = c.len() - 1;
+    let coef = |k: usize| if monic { c[k] / c[n] } else { c[k] };
+    let lit = |v: Dd| crate::eval::lit(v);
+    if n == 0 {
+        return (!monic).then(|| format!("k({})", lit(c[0])));
     }
+    let mut h = if monic {
+        "t".to_string()
+    } else {
+        format!("k({}) * t", lit(c[n]))
+    };
+    for kk in (0..n).rev() {
+        let term = format!("k({}) * u{}", lit(coef(kk)), n - kk);
+        h = if kk + 1 == n {
+            format!("{h} + {term}")
+        } else {
+            format!("({h}) * t + {term}")
+        };
+    }
+    Some(h)
+}
+
+/// `e · z` (or `z` for `e = 1`) when `odd`.
+fn times_z(e: Option<String>, odd: bool) -> Option<String> {
+    match (e, odd) {
+        (e, false) => e,
+        (None, true) => Some("z".to_string()),
+        (Some(e), true) if e.starts_with("k(") && !e.contains(' ') => Some(format!("{e} * z")),
+        (Some(e), true) => Some(format!("({e}) * z")),
+    }
+}
+
+/// The shared start of both band functions: `t`, the powers of `u` and `(C_m, S_m)`.
+fn prelude(s: &mut String, l: usize) {
+    writeln!(s, "        let (t, u1) = (z * z, x * x + y * y);").unwrap();
+    for e in 2..=l / 2 {
+        writeln!(s, "        let u{e} = u{} * u{};", e / 2, e - e / 2).unwrap();
+    }
+    for m in 1..=l {
+        match m {
+            1 => writeln!(s, "        let (c1, s1) = (x, y);").unwrap(),
+            2 => writeln!(
+                s,
+                "        let (c2, s2) = ((x - y) * (x + y), (x + x) * y);"
+            )
+            .unwrap(),
+            _ => writeln!(
+                s,
+                "        let (c{m}, s{m}) = (x * c{p} - y * s{p}, x * s{p} + y * c{p});",
+                p = m - 1
+            )
+            .unwrap(),
+        }
+    }
+}
+
+/// `BandL`: band `l` of the basis at `P` directions at once, and its dot product with a
+/// coefficient band.
+fn poly(s: &mut String, l: usize) {
+    let w = 2 * l + 1;
+    let cols = band_columns(l);
+    let lit = crate::eval::lit;
+    writeln!(
+        s,
+        "\n/// Band {l}, straight-line: `Y_l^{{±m}} = Q̄_l^m · (C_m, S_m)` in homogeneous form.\n\
+         pub(crate) struct Band{l};\n\n\
+         impl Poly<{w}> for Band{l} {{\n\
+         \x20   #[inline(always)]\n\
+         \x20   fn dot<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>, f: &[T; {w}]) -> V<T, P> {{\n\
+         \x20       let k = |v: f64| V::<T, P>::splat(T::from_f64(v));\n\
+         \x20       let kf = |a: T, v: f64| V::<T, P>::splat(a * T::from_f64(v));"
+    )
+    .unwrap();
+    prelude(s, l);
+    for (m, (c, p)) in cols.iter().enumerate() {
+        let lead = lit(c[c.len() - 1]);
+        let q = times_z(horner(c, true), *p == 1);
+        let term = if m == 0 {
+            let q = q.expect("band l ≥ 2 has a non-constant Q̄_l^0");
+            format!("kf(f[{l}], {lead}) * ({q})")
+        } else {
+            let inner = format!(
+                "kf(f[{}], {lead}) * c{m} + kf(f[{}], {lead}) * s{m}",
+                l + m,
+                l - m
+            );
+            match q {
+                None => inner,
+                Some(q) if q.contains(' ') => format!("({q}) * ({inner})"),
+                Some(q) => format!("{q} * ({inner})"),
+            }
+        };
+        match (m == 0, m == l) {
+            (true, _) => writeln!(s, "        let acc = {term};").unwrap(),
+            (false, false) => writeln!(s, "        let acc = acc + {term};").unwrap(),
+            (false, true) => writeln!(s, "        acc + {term}").unwrap(),
+        }
+    }
+    writeln!(
+        s,
+        "    }}\n\n\
+         \x20   #[inline(always)]\n\
+         \x20   fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; {w}] {{\n\
+         \x20       let k = |v: f64| V::<T, P>::splat(T::from_f64(v));"
+    )
+    .unwrap();
+    prelude(s, l);
+    writeln!(s, "        let mut o = [k(0.0); {w}];").unwrap();
+    for (m, (c, p)) in cols.iter().enumerate() {
+        let q = times_z(horner(c, false), *p == 1).expect("not monic");
+        if m == 0 {
+            writeln!(s, "        o[{l}] = {q};").unwrap();
+        } else {
+            writeln!(s, "        let q{m} = {q};").unwrap();
+            writeln!(s, "        o[{}] = q{m} * c{m};", l + m).unwrap();
+            writeln!(s, "        o[{}] = q{m} * s{m};", l - m).unwrap();
+        }
+    }
+    writeln!(s, "        o\n    }}\n}}").unwrap();
 }
 
 /// Source text of `src/generated/rotation.rs`.
@@ -482,10 +611,12 @@ pub fn source() -> String {
         "// @generated by shkernel-codegen (codegen/src/rotation.rs): do not edit; run\n\
          // `cargo run -p shkernel-codegen` after changing the generator.\n\
          //! Sampling directions `p_i` and `A⁻¹` (`A_in = Y_ln(p_i)`) for bands `2..=MAX_TABLE_L`,\n\
-         //! optimised for a small `κ₂(A)`, one `const` per band and precision so that a binary\n\
-         //! links only the bands and precision it rotates.\n\
-         #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]\n\n\
-         use crate::rotation::sampling::Band;\n\
+         //! optimised for a small `κ₂(A)`, one `static` per band, layout and precision so that a\n\
+         //! binary links only the bands, layouts and precision it uses; and band `l ≤ MAX_POLY_L`\n\
+         //! of the basis as straight-line code in the homogeneous form of codegen/src/eval.rs.\n\
+         #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]\n\
+         #![allow(clippy::too_many_lines)]\n\n\
+         use crate::rotation::sampling::{lanes, Band, Poly, Recur, V};\n\
          use crate::Real;\n\n",
     );
     writeln!(
@@ -502,6 +633,8 @@ pub fn source() -> String {
         let inv: Vec<f64> = inverse_dd(l, &p).iter().map(|v| v.f64()).collect();
         let flat: Vec<f64> = p.iter().flatten().copied().collect();
         let n = 2 * l + 1;
+        let soa: Vec<f64> = (0..3).flat_map(|a| p.iter().map(move |d| d[a])).collect();
+        let invt: Vec<f64> = (0..n * n).map(|k| inv[(k % n) * n + k / n]).collect();
         for ty in ["f64", "f32"] {
             let doc = format!(
                 "/// Band {l}: {n} directions `(x, y, z)` (κ₂(A) = {kappa:.4}, seed {seed}), {ty}."
@@ -526,6 +659,30 @@ pub fn source() -> String {
                 n,
             );
         }
+        for ty in ["f64", "f32"] {
+            let doc = format!(
+                "/// Band {l}: the directions by component (all `x`, all `y`, all `z`), {ty}."
+            );
+            array(
+                &mut body,
+                &doc,
+                &format!("DIRT_{l}_{}", ty.to_uppercase()),
+                ty,
+                &soa,
+                n,
+            );
+        }
+        for ty in ["f64", "f32"] {
+            let doc = format!("/// Band {l}: `A⁻¹` transposed (row `i` is column `i`), {ty}.");
+            array(
+                &mut body,
+                &doc,
+                &format!("AINVT_{l}_{}", ty.to_uppercase()),
+                ty,
+                &invt,
+                n,
+            );
+        }
     }
     let ks: Vec<String> = kappas.iter().map(|&k| lit64(k)).collect();
     writeln!(
@@ -537,24 +694,28 @@ pub fn source() -> String {
     )
     .unwrap();
     s.push_str(&body);
-    let pick = |l: usize| {
-        format!("T::pick(&DIRS_{l}_F32, &DIRS_{l}_F64), T::pick(&AINV_{l}_F32, &AINV_{l}_F64)")
+    let pick = |l: usize, d: &str, a: &str| {
+        format!("T::pick(&{d}_{l}_F32, &{d}_{l}_F64), T::pick(&{a}_{l}_F32, &{a}_{l}_F64)")
     };
     s.push_str(
-        "\n/// Run `k.band` for every stored band `2..=min(lmax, MAX_TABLE_L)`, in order. With a\n\
-         /// constant `lmax` the untaken branches fold away, and with them their tables.\n\
+        "\n/// Run `k.band` for every stored band `2..=min(lmax, MAX_TABLE_L)`, in order, with the\n\
+         /// band's evaluation, directions by component and `A⁻¹` transposed. With a constant\n\
+         /// `lmax` the untaken branches fold away, and with them their tables.\n\
          #[inline(always)]\npub(crate) fn for_each_band<T: Real, K: Band<T>>(lmax: usize, k: &mut K) {\n",
     );
     for &(l, _) in &SEEDS {
         let n = 2 * l + 1;
+        let e = if l <= MAX_POLY_L {
+            format!("Band{l}")
+        } else {
+            format!("Recur<{l}, {}>", (l + 1) * (l + 1))
+        };
         writeln!(
             s,
-            "    if lmax >= {l} {{\n        k.band::<{l}, {n}, {}, {}, {}, {}>({});\n    }}",
+            "    if lmax >= {l} {{\n        k.band::<{l}, {n}, {{ lanes({n}) }}, {}, {}, {e}>({});\n    }}",
             3 * n,
             n * n,
-            (l + 1) * (l + 1),
-            lanes(n),
-            pick(l)
+            pick(l, "DIRT", "AINVT")
         )
         .unwrap();
     }
@@ -564,9 +725,12 @@ pub fn source() -> String {
          pub(crate) fn table<T: Real>(l: usize) -> Option<(&'static [T], &'static [T])> {\n    match l {\n",
     );
     for &(l, _) in &SEEDS {
-        writeln!(s, "        {l} => Some(({})),", pick(l)).unwrap();
+        writeln!(s, "        {l} => Some(({})),", pick(l, "DIRS", "AINV")).unwrap();
     }
     s.push_str("        _ => None,\n    }\n}\n");
+    for l in 2..=MAX_POLY_L {
+        poly(&mut s, l);
+    }
     s
 }
 

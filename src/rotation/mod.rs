@@ -13,11 +13,16 @@
 //!
 //! ## Methods
 //!
-//! * **Sampling** ([`Rotation::rotate_sampling`], the default for `L ≤ 10` in f32, `≤ 8` in f64):
+//! * **Sampling** ([`Rotation::rotate_sampling`], the default for `L ≤ 12` in f32, `≤ 10` in f64):
 //!   for each band `l ≥ 2`, `2l+1` stored directions `p_i` with `A_in = Y_ln(p_i)`;
 //!   `g_l = A⁻¹ c` with `c_i = Σ_m f_lm Y_lm(Rᵀ p_i)`, the band evaluated at the inverse-rotated
-//!   directions. Applying it to one vector costs `2l+1` basis evaluations and `2(2l+1)²`
-//!   multiply-adds per band; the explicit matrix is `D_l = A⁻¹ C`, `C_im = Y_lm(Rᵀ p_i)`.
+//!   directions. Only band `l` is evaluated there: by generated straight-line code in the
+//!   homogeneous form of the unrolled evaluation for `l ≤ 8` (one vector's coefficients folded
+//!   into it in bands 2 and 3), by the recurrence above; four directions at a time in SIMD
+//!   lanes on x86-64, AArch64 and WASM-SIMD, one at a time elsewhere (small code on
+//!   Cortex-M). Applying it to one vector costs `2l+1` evaluations of band `l` and `(2l+1)²`
+//!   multiply-adds for `A⁻¹c` per band; the explicit matrix is `D_l = A⁻¹ C`,
+//!   `C_im = Y_lm(Rᵀ p_i)`.
 //!   The directions and `A⁻¹` (inverted in double-double, stored in `f64` and `f32`) come from
 //!   `codegen/src/rotation.rs`, which optimises each set for a small `κ₂(A_l)`; bands
 //!   `2..=16` are stored, one `static` per band and precision, reached through a
@@ -58,23 +63,26 @@
 //! ## Choosing the method
 //!
 //! Measured on the reference machine (2-core Zen 1 shared with other jobs, so absolute times
-//! are inflated; CPU time per call, best of three, rotation built and applied to one vector;
-//! `benches/rotation.rs` times the same calls), µs, f32 / f64:
+//! are inflated and vary by ±15 %; criterion medians of `benches/rotation.rs`, rotation built
+//! and applied to one vector, default x86-64 target: SSE2, no FMA), µs, f32 / f64:
 //!
 //! | L | 2 | 4 | 6 | 8 | 10 | 12 | 16 |
 //! |---|---|---|---|---|---|---|---|
-//! | sampling | 0.040 / 0.038 | 0.22 / 0.25 | 0.59 / 0.97 | 1.38 / 2.05 | 2.78 / 4.62 | 5.30 / 8.45 | 15.1 / 25.9 |
-//! | recurrence | 0.13 / 0.15 | 0.57 / 0.80 | 1.22 / 1.47 | 2.74 / 2.59 | 3.52 / 4.05 | 5.29 / 6.03 | 10.4 / 12.8 |
+//! | sampling | 0.018 / 0.029 | 0.088 / 0.150 | 0.28 / 0.60 | 0.58 / 1.25 | 2.00 / 3.16 | 4.35 / 8.92 | 18.2 / 28.1 |
+//! | recurrence | 0.18 / 0.17 | 0.83 / 0.67 | 2.16 / 1.63 | 3.86 / 5.06 | 6.56 / 4.58 | 8.55 / 10.5 | 20.4 / 19.7 |
 //!
-//! Sampling evaluates band `l` at `2l+1` directions, `O(l²)` each (all directions at once, one
-//! SIMD lane per direction), `O(L⁴)` in all; the recurrence is `O(1)` per entry, `O(L³)`, with a
-//! larger constant. So [`Rotation::rotate`] and [`Rotation::rotate_channels`] sample for
-//! `L ≤` [`SAMPLING_MAX_L_F32`] `= 10` in f32 (at `L = 12` the two tie) and
-//! `L ≤` [`SAMPLING_MAX_L_F64`] `= 8` in f64. Building the explicit matrix crosses over earlier,
-//! because sampling then needs the `(2l+1)³` product `A⁻¹C` (f32: 0.43 against 0.59 µs at
-//! `L = 4`, 0.93 against 0.77 at `L = 5`): [`Rotation::matrix`] samples for
-//! `L ≤` [`MATRIX_SAMPLING_MAX_L`] `= 4`. Three channels at once cost 1.4–1.7× one channel by
-//! sampling (the evaluations are shared) and 1.1–1.3× by the recurrence (the matrices are).
+//! Sampling evaluates band `l` at `2l+1` directions, `O(l)` each for `l ≤ 8` (straight-line
+//! code) and `O(l²)` above (the recurrence through bands `≤ l`), so `O(L³)` to `O(L⁴)` in all;
+//! the recurrence is `O(1)` per entry, `O(L³)`, with a larger constant. So
+//! [`Rotation::rotate`] and [`Rotation::rotate_channels`] sample for
+//! `L ≤` [`SAMPLING_MAX_L_F32`] `= 12` in f32 (at `L = 16` the two are within the noise) and
+//! `L ≤` [`SAMPLING_MAX_L_F64`] `= 10` in f64. Building the explicit matrix crosses over earlier,
+//! because sampling then needs the `(2l+1)³` product `A⁻¹C`: in f32 sampling is faster up to
+//! `L = 8` (2.2 against 3.5 µs; 8.1 against 6.2 at `L = 10`), in f64 up to `L = 5` (0.73
+//! against 1.28 µs; 2.18 against 1.69 at `L = 6`), so [`Rotation::matrix`] samples for
+//! `L ≤` [`MATRIX_SAMPLING_MAX_L`] `= 6` (2.4× faster in f32 at `L = 6`, 1.3× slower in f64).
+//! Three channels at once cost 1.6–2.2× one channel by sampling (bands `≥ 4` share the
+//! evaluations) and 1.1–1.3× by the recurrence (the matrices are shared).
 
 mod ivanic;
 pub(crate) mod sampling;
@@ -87,12 +95,12 @@ use crate::{coeff_count, Direction, Error, Real, Sh};
 
 /// The largest band limit for which [`Rotation::rotate`] and [`Rotation::rotate_channels`]
 /// use the sampling method in `f32` (the measured crossover, see the module docs); above it
-/// the Ivanic–Ruedenberg recurrence is faster.
-pub const SAMPLING_MAX_L_F32: usize = 10;
+/// the Ivanic–Ruedenberg recurrence is as fast or faster.
+pub const SAMPLING_MAX_L_F32: usize = 12;
 
 /// [`SAMPLING_MAX_L_F32`] for `f64`, where the recurrence catches up sooner (measured: it is
-/// 12 % faster at `L = 10`, 20 % slower at `L = 8`).
-pub const SAMPLING_MAX_L_F64: usize = 8;
+/// 30 % slower at `L = 10`, within the noise at `L = 12`, 30 % faster at `L = 16`).
+pub const SAMPLING_MAX_L_F64: usize = 10;
 
 /// The crossover for precision `T` (folds to a constant).
 #[inline(always)]
@@ -105,8 +113,9 @@ fn sampling_max_l<T: Real>() -> usize {
 }
 
 /// The largest band limit for which [`Rotation::matrix`] builds the blocks by sampling; above
-/// it the recurrence is faster.
-pub const MATRIX_SAMPLING_MAX_L: usize = 4;
+/// it the recurrence is faster (the crossover lies at `L = 8`–`10` in `f32`, `5`–`6` in `f64`;
+/// this is the compromise, see the module docs).
+pub const MATRIX_SAMPLING_MAX_L: usize = 6;
 
 /// The largest band with a stored sampling direction set.
 pub const SAMPLING_TABLE_MAX_L: usize = tables::MAX_TABLE_L;
@@ -322,8 +331,8 @@ impl<T: Real> Rotation<T> {
     /// Band 1, `D_1[a][b] = R[π(a)][π(b)]`, `π = (1, 2, 0)`, row-major.
     #[inline(always)]
     fn band1(&self) -> [T; 9] {
-        const P: [usize; 3] = [1, 2, 0];
-        core::array::from_fn(|k| self.m[P[k / 3]][P[k % 3]])
+        let [[a, b, c], [d, e, f], [g, h, i]] = self.m;
+        [e, f, d, h, i, g, b, c, a]
     }
 
     /// Rotate `f`: the coefficients of `g(ω) = f(Rᵀω)`, by the faster method for this band

@@ -2,69 +2,224 @@
 //! (`i < 2l+1`) and `A_in = Y_ln(p_i)`. The rotated function `g(ω) = f(Rᵀω)` has, at `p_i`,
 //! the band-`l` value `c_i = Σ_m f_lm Y_lm(Rᵀp_i)`, so `g_l = A⁻¹ c`; the explicit band matrix is
 //! `D_l = A⁻¹ C` with `C_im = Y_lm(Rᵀp_i)`.
+//!
+//! Only band `l` is evaluated at band `l`'s directions: by straight-line generated code
+//! ([`Poly`], `BandL` in `src/generated/rotation.rs`, the homogeneous form of
+//! `codegen/src/eval.rs`) up to `MAX_POLY_L`, by the recurrence ([`Recur`]) above. One
+//! coefficient vector is folded into the evaluation (`c_i` directly, no values). On targets
+//! with SIMD floats the directions are evaluated four at a time, one lane each ([`V`], [`G`]);
+//! elsewhere (Cortex-M) one at a time, so the band's code appears once and stays small.
 
-use super::{dot, Rotation};
+use core::ops::{Add, Mul, Sub};
+
+use super::Rotation;
 use crate::generated::rotation as tables;
 use crate::recurrence::basis_lanes;
 use crate::{Real, Sh};
 
-/// A visitor over the stored bands, called once per band `L` with `W = 2L+1` directions
-/// (`W3 = 3W` flat components), `A⁻¹` (`WW = W²`, row-major), `NL = (L+1)²`, the basis
-/// size that contains band `L`, and `PW ≥ W`, the lane count the directions are evaluated in
-/// (`W` rounded up to a multiple of 4 where that pays, see the generator).
+/// A band's directions are evaluated in groups of `G`: 4 (one SIMD register of `f32`, two of
+/// `f64`) where the target has SIMD floats, which the lane arithmetic of [`V`] compiles to;
+/// else 1, one direction at a time, so the band's code appears once and stays small.
+const G: usize = if cfg!(any(
+    target_feature = "sse2",
+    target_feature = "neon",
+    target_feature = "simd128"
+)) {
+    4
+} else {
+    1
+};
+
+/// The lanes `P` a band's `W` directions occupy: `W` rounded up to whole groups of 4 (the last
+/// group padded with zero directions) where [`G`] is 4, else `W`.
+pub(crate) const fn lanes(w: usize) -> usize {
+    w.div_ceil(G) * G
+}
+
+/// `P` values operated on lane by lane: lane `j` is direction `j`. Every operation is a loop
+/// over exact-size arrays, which the compiler maps to SIMD registers.
+#[derive(Clone, Copy)]
+pub(crate) struct V<T, const P: usize>(pub [T; P]);
+
+impl<T: Real, const P: usize> V<T, P> {
+    #[inline(always)]
+    pub(crate) fn splat(v: T) -> Self {
+        Self([v; P])
+    }
+
+    #[inline(always)]
+    fn zip(mut self, o: Self, f: impl Fn(T, T) -> T) -> Self {
+        for (a, &b) in self.0.iter_mut().zip(&o.0) {
+            *a = f(*a, b);
+        }
+        self
+    }
+}
+
+impl<T: Real, const P: usize> Add for V<T, P> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        self.zip(o, |a, b| a + b)
+    }
+}
+
+impl<T: Real, const P: usize> Sub for V<T, P> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        self.zip(o, |a, b| a - b)
+    }
+}
+
+impl<T: Real, const P: usize> Mul for V<T, P> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        self.zip(o, |a, b| a * b)
+    }
+}
+
+/// Band `l` (`W = 2l+1` functions) of the basis at `P` unit vectors, lane by lane.
+pub(crate) trait Poly<const W: usize> {
+    /// `Σ_n f_n Y_{l, n−l}` at each lane's direction, `f` folded into the evaluation (used
+    /// in the bands where that beats [`Poly::values`] and a dot product, see [`Direct`]).
+    fn dot<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>, f: &[T; W]) -> V<T, P>;
+    /// `Y_{l, n−l}` at each lane's direction, `n < W`.
+    fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; W];
+}
+
+/// Band `L` by the recurrence over all bands `≤ L` (`NL = (L+1)²`), for the stored bands
+/// without generated code.
+pub(crate) struct Recur<const L: usize, const NL: usize>;
+
+impl<const L: usize, const NL: usize, const W: usize> Poly<W> for Recur<L, NL> {
+    #[inline(always)]
+    fn dot<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>, f: &[T; W]) -> V<T, P> {
+        let mut acc = V::splat(T::ZERO);
+        for (&a, v) in f.iter().zip(<Self as Poly<W>>::values(x, y, z)) {
+            acc = acc + V::splat(a) * v;
+        }
+        acc
+    }
+
+    #[inline(always)]
+    fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; W] {
+        let mut out = [V::splat(T::ZERO); W];
+        basis_lanes::<T, NL, P>(x.0, y.0, z.0, |i, v| {
+            if let Some(o) = i.checked_sub(L * L).and_then(|n| out.get_mut(n)) {
+                *o = V(v);
+            }
+        });
+        out
+    }
+}
+
+/// A visitor over the stored bands, called once per band `L` with `W = 2L+1` directions by
+/// component (`W3 = 3W`: all `x`, all `y`, all `z`), `A⁻¹` transposed (`WW = W²`, row `i` is
+/// column `i`), the band's evaluation `E`, and `P =` [`lanes`]`(W)`, the lanes of the
+/// direction groups.
 pub(crate) trait Band<T: Real> {
     fn band<
         const L: usize,
         const W: usize,
+        const P: usize,
         const W3: usize,
         const WW: usize,
-        const NL: usize,
-        const PW: usize,
+        E: Poly<W>,
     >(
         &mut self,
         dirs: &[T; W3],
-        ainv: &[T; WW],
+        ainvt: &[T; WW],
     );
 }
 
-/// Band `L` of the basis at the `W` inverse-rotated directions `q_i = Rᵀ p_i`, all directions
-/// at once (lane `i` is direction `i`, so the recurrence runs on vectors of `PW ≥ W` lanes;
-/// the padding lanes evaluate `+z` and are dropped): `cols[n][i] = Y_{L, n−L}(q_i)`.
+/// The direction table's three components (`3W` entries: `W` each; exact chunks of a
+/// constant-length array, so this folds away).
 #[inline(always)]
-fn rotated_band<
-    T: Real,
-    const L: usize,
-    const W: usize,
-    const W3: usize,
-    const NL: usize,
-    const PW: usize,
->(
-    r: &[[T; 3]; 3],
-    dirs: &[T; W3],
-    cols: &mut [[T; W]; W],
-) {
-    // Lanes `0..W` from the directions (`W3 = 3W`: `chunks_exact(3)` yields exactly `W`
-    // chunks, and the zip stops there), the padding lanes `W..PW` `+z`. Iterating the two
-    // exact-size arrays together keeps every access in range without an index check.
-    let q = |a: usize| -> [T; PW] {
-        let mut out = [if a == 2 { T::ONE } else { T::ZERO }; PW];
-        for (o, p) in out.iter_mut().zip(dirs.chunks_exact(3)) {
-            *o = r[0][a] * p[0] + r[1][a] * p[1] + r[2][a] * p[2];
-        }
-        out
-    };
-    let off = L * L;
-    basis_lanes::<T, NL, PW>(q(0), q(1), q(2), |i, v| {
-        if let Some(col) = i.checked_sub(off).and_then(|n| cols.get_mut(n)) {
-            // The first `W ≤ PW` lanes: the zip over `[T; W]` and `[T; PW]` stops at `W`.
-            for (c, &y) in col.iter_mut().zip(&v) {
-                *c = y;
-            }
-        }
-    });
+fn components<T: Real, const W: usize>(dirs: &[T]) -> Option<[&[T]; 3]> {
+    let mut c = dirs.chunks_exact(W);
+    Some([c.next()?, c.next()?, c.next()?])
 }
 
-/// Rotate `C` coefficient vectors sharing the rotated evaluations.
+/// `q = Rᵀ p` for the directions of lanes `p = (px, py, pz)`.
+#[inline(always)]
+fn inverse_rotated<T: Real, const P: usize>(
+    r: &[[T; 3]; 3],
+    [px, py, pz]: [V<T, P>; 3],
+) -> [V<T, P>; 3] {
+    let s = V::<T, P>::splat;
+    let q = |a: T, b: T, c: T| px * s(a) + py * s(b) + pz * s(c);
+    [
+        q(r[0][0], r[1][0], r[2][0]),
+        q(r[0][1], r[1][1], r[2][1]),
+        q(r[0][2], r[1][2], r[2][2]),
+    ]
+}
+
+/// `a` in the first lanes of `P ≥ a.len()`, zeros in the rest.
+#[inline(always)]
+fn pad<T: Real, const P: usize>(a: &[T]) -> [T; P] {
+    let mut o = [T::ZERO; P];
+    for (o, &a) in o.iter_mut().zip(a) {
+        *o = a;
+    }
+    o
+}
+
+/// `k` at the inverse-rotated directions `q_i = Rᵀ p_i`, in groups of [`G`] directions
+/// (the last group padded with zero vectors): `out[j][i] = k(q)[j]_i` for `i < W`, zero in the
+/// padding lanes `W ≤ i < P`.
+#[inline(always)]
+fn at_points<T: Real, const W: usize, const P: usize, const K: usize>(
+    r: &[[T; 3]; 3],
+    dirs: [&[T]; 3],
+    k: impl Fn(V<T, G>, V<T, G>, V<T, G>) -> [V<T, G>; K],
+) -> [[T; P]; K] {
+    let mut out = [[T::ZERO; P]; K];
+    let mut run = |i: usize, x: [T; G], y: [T; G], z: [T; G]| {
+        let [x, y, z] = inverse_rotated(r, [V(x), V(y), V(z)]);
+        for (o, v) in out.iter_mut().zip(k(x, y, z)) {
+            // `P = lanes(W)`: every group is in range.
+            if let Some(o) = o.get_mut(i..i + G) {
+                o.copy_from_slice(&v.0);
+            }
+        }
+    };
+    if G == 1 {
+        let points = dirs[0].iter().zip(dirs[1]).zip(dirs[2]);
+        for (i, ((&x, &y), &z)) in points.enumerate() {
+            run(i, [x; G], [y; G], [z; G]);
+        }
+    } else {
+        // Padded to whole groups once, so that every group is a fixed-size load (a group
+        // read from a shorter tail would be a variable-length copy).
+        let dirs = dirs.map(pad::<T, P>);
+        for i in (0..W).step_by(G) {
+            let group = |a: &[T; P]| a.get(i..i + G).and_then(|g| <[T; G]>::try_from(g).ok());
+            if let (Some(x), Some(y), Some(z)) = (group(&dirs[0]), group(&dirs[1]), group(&dirs[2]))
+            {
+                run(i, x, y, z);
+            }
+        }
+    }
+    out
+}
+
+/// `A⁻¹ c = Σ_i c_i · (column i of A⁻¹)`, lane `n` the output `n < W` (`P ≥ W` lanes: whole
+/// SIMD registers).
+#[inline(always)]
+fn solve<T: Real, const W: usize, const P: usize>(ainvt: &[T], c: &[T; P]) -> [T; P] {
+    let mut g = [T::ZERO; P];
+    for (col, &ci) in ainvt.chunks_exact(W).zip(c) {
+        for (g, &a) in g.iter_mut().zip(col) {
+            *g += a * ci;
+        }
+    }
+    g
+}
+
+/// Rotate `C` coefficient vectors.
 pub(crate) struct Direct<'a, T, const N: usize, const C: usize> {
     pub r: &'a [[T; 3]; 3],
     pub src: &'a [Sh<T, N>; C],
@@ -76,30 +231,69 @@ impl<T: Real, const N: usize, const C: usize> Band<T> for Direct<'_, T, N, C> {
     fn band<
         const L: usize,
         const W: usize,
+        const P: usize,
         const W3: usize,
         const WW: usize,
-        const NL: usize,
-        const PW: usize,
+        E: Poly<W>,
     >(
         &mut self,
         dirs: &[T; W3],
-        ainv: &[T; WW],
+        ainvt: &[T; WW],
     ) {
+        let Some(dirs) = components::<T, W>(dirs) else {
+            return;
+        };
         let off = L * L;
-        // cols[n][i] = Y_{L,n−L}(q_i), evaluated once and shared by every channel.
-        let mut cols = [[T::ZERO; W]; W];
-        rotated_band::<T, L, W, W3, NL, PW>(self.r, dirs, &mut cols);
+        // Bands 2 and 3 fold each channel's coefficients into the evaluation
+        // (`Q̄·(f₊C + f₋S)`, with `Q̄`'s constants folded into `f`), fewer operations than the
+        // band's values and a dot product. From band 4 on, the channels share one evaluation of
+        // the values, `cols[n][i] = Y_{L,n−L}(Rᵀp_i)`. Measured in instructions per rotation
+        // (f32, x86-64): for RGB folding is 30 % cheaper in bands 2 and 3, the shared values
+        // 40 % cheaper in band 4 and 50 % in band 5; for one vector folding saves only 1–7 %
+        // from band 4 on. The choice depends on the band alone, so every channel of
+        // `rotate_channels` is bit-identical to `rotate` of that channel.
+        let cols = (L >= 4).then(|| {
+            at_points::<T, W, P, W>(
+                self.r,
+                dirs,
+                // One call per group of directions: inlined, the groups' `2L+1` values each
+                // are interleaved and spill (measured 8 % more instructions and 20–30 % more
+                // time in bands 4 and 5).
+                #[inline(never)]
+                |x, y, z| E::values(x, y, z),
+            )
+        });
         for (src, dst) in self.src.iter().zip(self.dst.iter_mut()) {
-            // c_i = Σ_n f_n Y_n(q_i): the band at the rotated directions.
-            let mut c = [T::ZERO; W];
-            for (&a, col) in src.coeffs[off..off + W].iter().zip(&cols) {
-                for (s, &y) in c.iter_mut().zip(col) {
-                    *s += a * y;
+            // `(L+1)² ≤ N` for every visited band: the gets succeed, once per band.
+            let (Some(Ok(f)), Some(g)) = (
+                src.coeffs.get(off..off + W).map(<&[T; W]>::try_from),
+                dst.coeffs.get_mut(off..off + W),
+            ) else {
+                return;
+            };
+            // c_i = Σ_n f_n Y_{L,n−L}(Rᵀp_i).
+            let c = match &cols {
+                Some(cols) => {
+                    let mut c = [T::ZERO; P];
+                    for (&a, col) in f.iter().zip(cols) {
+                        for (c, &y) in c.iter_mut().zip(col) {
+                            *c += a * y;
+                        }
+                    }
+                    c
                 }
-            }
-            let g = &mut dst.coeffs[off..off + W];
-            for (gn, row) in g.iter_mut().zip(ainv.chunks_exact(W)) {
-                *gn = dot(row, &c);
+                None => {
+                    let [c] = at_points::<T, W, P, 1>(
+                        self.r,
+                        dirs,
+                        #[inline(always)]
+                        |x, y, z| [E::dot(x, y, z, f)],
+                    );
+                    c
+                }
+            };
+            for (gn, &v) in g.iter_mut().zip(&solve::<T, W, P>(ainvt, &c)) {
+                *gn = v;
             }
         }
     }
@@ -117,25 +311,37 @@ impl<T: Real> Band<T> for Matrix<'_, T> {
     fn band<
         const L: usize,
         const W: usize,
+        const P: usize,
         const W3: usize,
         const WW: usize,
-        const NL: usize,
-        const PW: usize,
+        E: Poly<W>,
     >(
         &mut self,
         dirs: &[T; W3],
-        ainv: &[T; WW],
+        ainvt: &[T; WW],
     ) {
-        // cols[m][i] = C_im = Y_{L,m−L}(q_i).
-        let mut cols = [[T::ZERO; W]; W];
-        rotated_band::<T, L, W, W3, NL, PW>(self.r, dirs, &mut cols);
+        let Some(dirs) = components::<T, W>(dirs) else {
+            return;
+        };
         let off = super::block_offset(L);
         let Some(d) = self.blocks.get_mut(off..off + W * W) else {
             return;
         };
-        for (arow, drow) in ainv.chunks_exact(W).zip(d.chunks_exact_mut(W)) {
-            for (dm, col) in drow.iter_mut().zip(&cols) {
-                *dm = dot(arow, col);
+        // cols[m][i] = C_im = Y_{L,m−L}(q_i).
+        // Not inlined, for the reason given in `Direct`.
+        let cols = at_points::<T, W, P, W>(
+            self.r,
+            dirs,
+            #[inline(never)]
+            |x, y, z| E::values(x, y, z),
+        );
+        // Column m of D is A⁻¹ (column m of C), one lane per row.
+        for (m, col) in cols.iter().enumerate() {
+            let dm = solve::<T, W, P>(ainvt, col);
+            for (drow, &v) in d.chunks_exact_mut(W).zip(&dm) {
+                if let Some(e) = drow.get_mut(m) {
+                    *e = v;
+                }
             }
         }
     }

@@ -104,8 +104,8 @@ fn opaque_rotation<T: Real>() -> Rotation<T> {
     ])
 }
 
-/// Rotation by the default method (`rotate`: sampling up to L = 8, recurrence above) and by
-/// the sampling method explicitly.
+/// Rotation by the default method (`rotate`: sampling up to L = 12 in f32, recurrence above)
+/// and by the sampling method explicitly.
 #[cfg(any(feature = "rotation", feature = "rotation-sampling"))]
 #[inline(never)]
 fn probe_rotate_sampling<T: Real, const N: usize>() {
