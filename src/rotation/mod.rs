@@ -62,7 +62,7 @@
 //!
 //! ## Choosing the method
 //!
-//! Measured on the reference machine (2-core Zen 1 shared with other jobs, so absolute times
+//! Measured on the reference machine (2-core AMD EPYC Zen 4 shared with other jobs, so absolute times
 //! are inflated and vary by ±15 %; criterion medians of `benches/rotation.rs`, rotation built
 //! and applied to one vector, default x86-64 target: SSE2, no FMA), µs, f32 / f64:
 //!
