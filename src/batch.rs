@@ -4,9 +4,14 @@
 //! A single-direction evaluation is a chain of dependent multiplies on a handful of values; it
 //! cannot fill a SIMD unit. Here every step of the recurrence (see [`basis_into`]) runs on a
 //! block of directions at once — 8 for `f32`, 4 for `f64`, one or two SSE/NEON registers or one
-//! AVX register — and each table factor is loaded once per block. Results are bit-identical, per
-//! direction, to the generic recurrence that [`Sh::basis`] runs above `L = 8` (the unrolled
-//! `L ≤ 8` code folds some constants and may differ from it in the last bits).
+//! AVX register — and each table factor is loaded once per block ([`eval_batch`]).
+//! [`basis_batch`] instead runs each step on all `K` directions at once, coefficient by
+//! coefficient (`out` is coefficient-major, so every step reads and writes whole contiguous
+//! rows of `K`, the floor's access pattern; blocks of 8 directions, which write `N` rows `K`
+//! values apart, measured 1.5–4× slower at `K = 256`): for `L ≤ 8` the recurrence band by band on
+//! `Y_lm` itself (within the same per-band bound as the unrolled single-direction code, not
+//! bit-identical to it), above `L = 8` the column-by-column recurrence, bit-identical per
+//! direction to [`Sh::basis`] there (as [`eval_batch`] is).
 //!
 //! Like [`Direction::new_unchecked`](crate::Direction::new_unchecked), the inputs are taken as
 //! the components of unit vectors without a check; a non-unit `v` gives the polynomials'
@@ -14,8 +19,13 @@
 //!
 //! [`basis_into`]: crate::basis_into
 
-use crate::recurrence::basis_lanes;
+use crate::recurrence::{basis_cols_all, basis_lanes, basis_rows_all};
 use crate::{Error, Real, Sh};
+
+/// The largest `N` that [`basis_batch`] evaluates band by band on `Y_lm` itself
+/// ([`basis_rows_all`]): `L = 8`. Above it, the column-by-column recurrence
+/// ([`basis_cols_all`]) keeps the batch bit-identical to [`Sh::basis`].
+const ROWS_MAX_N: usize = 81;
 
 /// Directions per step: a 32-byte block (8 `f32` or 4 `f64`).
 const BLOCK_BYTES: usize = 32;
@@ -111,20 +121,12 @@ pub fn basis_batch<T: Real, const N: usize>(
     if Some(out.len()) != N.checked_mul(k) {
         return Err(Error::SizeMismatch);
     }
-    with_block_width!(T, basis_blocks(x, y, z, out));
+    if N <= ROWS_MAX_N {
+        basis_rows_all::<T, N>(x, y, z, out);
+    } else {
+        basis_cols_all::<T, N>(x, y, z, out);
+    }
     Ok(())
-}
-
-#[inline(always)]
-fn basis_blocks<T: Real, const N: usize, const W: usize>(x: &[T], y: &[T], z: &[T], out: &mut [T]) {
-    let k = x.len();
-    for_blocks::<T, W>(x, y, z, |j0, w, bx, by, bz| {
-        basis_lanes::<T, N, W>(bx, by, bz, |i, v| {
-            if let Some(row) = out.get_mut(i * k + j0..) {
-                store(row, w, &v);
-            }
-        });
-    });
 }
 
 /// The function `f = Σ_i a_i Y_i` at `K` directions: `out[j] = f(d_j)`,

@@ -9,8 +9,8 @@ use crate::{recurrence, Direction, Real, Sh};
 /// normalised recurrence of the crate docs. `L ≤ 8` runs generated straight-line code, each
 /// polynomial written homogeneously in `z²` and `ρ² = x² + y²` (no cancellation near the poles,
 /// and a rounding of `|d|` only scales `Y_lm` by `(1+δ)^l`); larger `L` run the recurrence as
-/// a loop over a table computed at compile time for that `L`. Values at the poles are
-/// exact zeros for every `m ≠ 0`.
+/// a loop over a table computed at compile time for that `L`, several adjacent columns `m` per
+/// vector step. Values at the poles are exact zeros for every `m ≠ 0`.
 ///
 /// Accuracy (tested against an independent 60-digit reference at the exact input): at most
 /// `ε·(l+1)²·√((2l+1)/4π)` per band for every supported `l`, and in absolute terms ≤ 2e-13 in

@@ -128,20 +128,674 @@ const fn narrow<const N: usize>(t: &[f64; N]) -> [f32; N] {
     o
 }
 
+/// The factors of [`Table`] regrouped for [`basis`], which runs the columns `m` in blocks of
+/// `K` adjacent ones: block `β` (columns `m₀ = Kβ .. m₀+K`) holds, for every `l = m₀ ..= L`,
+/// `K` consecutive entries (one per column, in column order) at `off_β + (l − m₀)·K`, where
+/// `off_β = K·Σ_{β'<β} (L + 1 − Kβ')`. Entry `(l, m)`: `A = a_lm`, `B = b_lm` for `l ≥ m+2`;
+/// `A = √(2m+3)`, `B = 0` at `l = m+1`; `A = B = 0` for `l ≤ m` (the column has not started,
+/// its value stays an exact zero), and `D = Q̄_m^m` at `l = m` (zero elsewhere) starts it:
+/// `Q̄_l^m = A z Q̄_{l−1}^m − B Q̄_{l−2}^m + D` then holds for every `l` of the block.
+/// `D` is the product `Π_{j ≤ m} d_j` rounded after every factor in the target precision, as
+/// [`basis_lanes`] forms it, so both give the same bits.
+pub(crate) struct Blocked<const N: usize, const K: usize>;
+
+impl<const N: usize, const K: usize> Blocked<N, K> {
+    /// Whether the blocked layout fits in `N` entries (it does for every `L ≥ 9` with `K ≤ 4`,
+    /// the only `L` [`basis`] serves; otherwise [`basis`] falls back to [`basis_lanes`]).
+    pub(crate) const FITS: bool = blocked_len(N.isqrt() - 1, K) <= N;
+    const ABD: [[f64; 3]; N] = blocked::<N, K>();
+    pub(crate) const A_F64: [f64; N] = column3::<N>(&Self::ABD, 0);
+    pub(crate) const B_F64: [f64; N] = column3::<N>(&Self::ABD, 1);
+    pub(crate) const D_F64: [f64; N] = column3::<N>(&Self::ABD, 2);
+    pub(crate) const A_F32: [f32; N] = narrow::<N>(&Self::A_F64);
+    pub(crate) const B_F32: [f32; N] = narrow::<N>(&Self::B_F64);
+    pub(crate) const D_F32: [f32; N] = blocked_diag_f32::<N, K>();
+}
+
+const fn blocked_len(lmax: usize, k: usize) -> usize {
+    let mut n = 0;
+    let mut m0 = 0;
+    while m0 <= lmax {
+        n += (lmax + 1 - m0) * k;
+        m0 += k;
+    }
+    n
+}
+
+const fn blocked<const N: usize, const K: usize>() -> [[f64; 3]; N] {
+    let mut o = [[0.0; 3]; N];
+    let lmax = N.isqrt() - 1;
+    if blocked_len(lmax, K) > N {
+        return o;
+    }
+    let (ta, tb) = (&Table::<N>::A_F64, &Table::<N>::B_F64);
+    let mut qmm = 1.0f64;
+    let (mut m0, mut off) = (0, 0);
+    while m0 <= lmax {
+        let mut l = m0;
+        while l <= lmax {
+            let mut j = 0;
+            while j < K {
+                let m = m0 + j;
+                let e = &mut o[off + (l - m0) * K + j];
+                if m <= lmax && l == m {
+                    qmm *= ta[index(m, m as isize)];
+                    e[2] = qmm;
+                } else if m < l {
+                    e[0] = ta[index(l, m as isize)];
+                    e[1] = tb[index(l, m as isize)];
+                }
+                j += 1;
+            }
+            l += 1;
+        }
+        off += (lmax + 1 - m0) * K;
+        m0 += K;
+    }
+    o
+}
+
+/// `D` of [`Blocked`] in `f32`: the running product of the `f32` diagonal factors, rounded to
+/// `f32` after every factor (not the `f64` product rounded once).
+const fn blocked_diag_f32<const N: usize, const K: usize>() -> [f32; N] {
+    let mut o = [0.0f32; N];
+    let lmax = N.isqrt() - 1;
+    if blocked_len(lmax, K) > N {
+        return o;
+    }
+    let ta = &Table::<N>::A_F32;
+    let mut qmm = 1.0f32;
+    let (mut m0, mut off) = (0, 0);
+    while m0 <= lmax {
+        let mut j = 0;
+        while j < K && m0 + j <= lmax {
+            qmm *= ta[index(m0 + j, (m0 + j) as isize)];
+            o[off + j * K + j] = qmm;
+            j += 1;
+        }
+        off += (lmax + 1 - m0) * K;
+        m0 += K;
+    }
+    o
+}
+
+const fn column3<const N: usize>(t: &[[f64; 3]; N], c: usize) -> [f64; N] {
+    let mut o = [0.0; N];
+    let mut i = 0;
+    while i < N {
+        o[i] = t[i][c];
+        i += 1;
+    }
+    o
+}
+
 /// All `Y_lm`, `l ≤ L`, at the unit vector `(x, y, z)` into `out` (`N = (L+1)²`), by the
-/// recurrence above. `O(N)` multiply-adds, no division, no square root.
+/// recurrence above, bit-identical to [`basis_lanes`] (same operations in the same order on
+/// every value) but with the columns run `K` at a time (`K` = 4 for `f32`, 2 for `f64`: one
+/// SSE/NEON register): each step computes `Q̄_l^m` for `K` adjacent `m` (independent of each
+/// other: one vector operation) from the block's previous two rows, kept in registers, and
+/// stores `Q̄_l^m·C_m` and `Q̄_l^m·S_m` as two runs of `K` adjacent coefficients
+/// (`index(l, m)` ascends with `m`, `index(l, −m)` descends). Two blocks run side by side in
+/// one loop over `l`, so two independent chains overlap; the serial dependence is one step
+/// per row of the longer block, instead of one long chain through every column. The first `K`
+/// rows of a block (where its columns start one by one, see [`Blocked`]) store only the
+/// columns that have started. `O(N)` multiply-adds, no division, no square root. Values at
+/// the poles are exact zeros for every `m ≠ 0`.
+///
+/// Measured (x86-64 baseline SSE2, `f32`, one direction): `L = 16` in about half the time of
+/// the column-by-column loop (≈ 125 ns against ≈ 200–230 ns), `L = 12` ≈ 80 ns against ≈ 120 ns.
+/// Wider blocks (8 `f32` columns) lose: their first rows, stored lane by lane, become most of
+/// the work at these `L`; four blocks side by side spill; unrolling every row with constant
+/// indices lets the optimiser fold the table into a shuffle-bound sequence (slower).
 ///
 /// Panic-free by construction: every table read and output write goes through `get` /
-/// `get_mut` (the optimiser cannot prove the quadratic indices `l(l+1) ± m` below `N`, so plain
-/// indexing would leave a bounds-check panic in the binary; examples/nopanic proves at link time
-/// that none is left). Every index is in range, so the `None` arms are never taken.
+/// `get_mut` / `first_chunk` (the optimiser cannot prove the quadratic indices `l(l+1) ± m`
+/// below `N`, so plain indexing would leave a bounds-check panic in the binary;
+/// examples/nopanic proves at link time that none is left). Every index is in range, so the
+/// `None` arms are never taken.
 #[inline]
 pub(crate) fn basis<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
-    basis_lanes::<T, N, 1>([x], [y], [z], |i, [v]| {
-        if let Some(o) = out.get_mut(i) {
-            *o = v;
+    if core::mem::size_of::<T>() == 4 {
+        basis_blocked::<T, N, 4>(x, y, z, out);
+    } else {
+        basis_blocked::<T, N, 2>(x, y, z, out);
+    }
+}
+
+/// One block of `K` columns `m₀ .. m₀+K` of [`basis_blocked`]: its table offset, its
+/// `(C_m, S_m)` and its last two rows `Q̄_{l−1}`, `Q̄_{l−2}`.
+struct Block<T, const K: usize> {
+    m0: usize,
+    off: usize,
+    cv: [T; K],
+    sv: [T; K],
+    q1: [T; K],
+    q2: [T; K],
+}
+
+impl<T: Real, const K: usize> Block<T, K> {
+    /// The block at `m0`, continuing the chain `(c, s) = (C_{m₀−1}, S_{m₀−1})` (left at
+    /// `(C_{m₀+K−1}, S_{m₀+K−1})`) exactly as [`basis_lanes`] steps it.
+    #[inline(always)]
+    fn new(m0: usize, off: usize, x: T, y: T, c: &mut T, s: &mut T) -> Self {
+        let (mut cv, mut sv) = ([T::ONE; K], [T::ZERO; K]);
+        for (j, (cj, sj)) in cv.iter_mut().zip(sv.iter_mut()).enumerate() {
+            if m0 + j > 0 {
+                (*c, *s) = (x * *c - y * *s, x * *s + y * *c);
+            }
+            (*cj, *sj) = (*c, *s);
         }
-    });
+        let q = [T::ZERO; K];
+        Self {
+            m0,
+            off,
+            cv,
+            sv,
+            q1: q,
+            q2: q,
+        }
+    }
+
+    /// Row `l ≥ m₀` of the block into `out`.
+    #[inline(always)]
+    fn step<const N: usize>(&mut self, l: usize, z: T, t: [&[T; N]; 3], out: &mut [T; N]) {
+        let row = |t: &[T; N], i: usize| -> [T; K] {
+            match t.get(i..).and_then(|r| r.first_chunk::<K>()) {
+                Some(r) => *r,
+                None => [T::ZERO; K],
+            }
+        };
+        let m0 = self.m0;
+        let i = self.off + (l - m0) * K;
+        let (a, b) = (row(t[0], i), row(t[1], i));
+        let (q1, q2) = (self.q1, self.q2);
+        if l < m0 + K {
+            // The columns `m ≤ l` have started (the one at `m = l` in this row, by `D`), the
+            // others are still exact zeros: store the started ones only, `−m` first (at
+            // `m = 0` both cover `index(l, 0)`, which must end as `Q̄_l^0`).
+            let d = row(t[2], i);
+            let q: [T; K] = lanes(|j| a[j] * z * q1[j] - b[j] * q2[j] + d[j]);
+            (self.q2, self.q1) = (q1, q);
+            // An index loop, not a zip with `take`: this form measured ~1.7× faster at `L = 16`
+            // (the optimiser unrolls it over the constant `K`; the iterator chain it does not).
+            #[allow(clippy::needless_range_loop)]
+            for j in 0..K {
+                let m = m0 + j;
+                if m > l {
+                    break;
+                }
+                if let Some(o) = out.get_mut(index(l, -(m as isize))) {
+                    *o = q[j] * self.sv[j];
+                }
+                if let Some(o) = out.get_mut(index(l, m as isize)) {
+                    *o = q[j] * self.cv[j];
+                }
+            }
+        } else {
+            let q: [T; K] = lanes(|j| a[j] * z * q1[j] - b[j] * q2[j]);
+            (self.q2, self.q1) = (q1, q);
+            // Two runs of `K` slots: `index(l, −m)` descending and `index(l, m)` ascending.
+            let neg: [T; K] = lanes(|j| q[K - 1 - j] * self.sv[K - 1 - j]);
+            let pos: [T; K] = lanes(|j| q[j] * self.cv[j]);
+            let lo = index(l, -((m0 + K - 1) as isize));
+            if let Some(o) = out.get_mut(lo..).and_then(|o| o.first_chunk_mut::<K>()) {
+                *o = neg;
+            }
+            let hi = index(l, m0 as isize);
+            if let Some(o) = out.get_mut(hi..).and_then(|o| o.first_chunk_mut::<K>()) {
+                *o = pos;
+            }
+        }
+    }
+}
+
+/// [`basis`] with blocks of `K` columns, two blocks side by side.
+#[inline(always)]
+fn basis_blocked<T: Real, const N: usize, const K: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
+    if !Blocked::<N, K>::FITS {
+        basis_lanes::<T, N, 1>([x], [y], [z], |i, [v]| {
+            if let Some(o) = out.get_mut(i) {
+                *o = v;
+            }
+        });
+        return;
+    }
+    let t = [
+        T::pick(
+            const { &Blocked::<N, K>::A_F32 },
+            const { &Blocked::<N, K>::A_F64 },
+        ),
+        T::pick(
+            const { &Blocked::<N, K>::B_F32 },
+            const { &Blocked::<N, K>::B_F64 },
+        ),
+        T::pick(
+            const { &Blocked::<N, K>::D_F32 },
+            const { &Blocked::<N, K>::D_F64 },
+        ),
+    ];
+    let lmax = N.isqrt() - 1;
+    let (mut c, mut s) = (T::ONE, T::ZERO);
+    let (mut m0, mut off) = (0, 0);
+    while m0 <= lmax {
+        // Two blocks side by side, two independent chains (named values, not an array, so
+        // they stay in registers).
+        let mut new = |m: usize| {
+            let b = Block::<T, K>::new(m, off, x, y, &mut c, &mut s);
+            if m <= lmax {
+                off += (lmax + 1 - m) * K;
+            }
+            b
+        };
+        let mut b0 = new(m0);
+        let mut b1 = new(m0 + K);
+        for l in m0..=lmax {
+            b0.step(l, z, t, out);
+            if l >= b1.m0 {
+                b1.step(l, z, t, out);
+            }
+        }
+        m0 += 2 * K;
+    }
+}
+
+/// The factors of [`Table`] mirrored onto the whole row, indexed like the coefficients: at
+/// `index(l, ±m)` the factor of `(l, m)`, so row `l` of the table lines up with row `l` of the
+/// output (used by [`basis_rows_all`]).
+pub(crate) struct Mirrored<const N: usize>;
+
+impl<const N: usize> Mirrored<N> {
+    pub(crate) const A_F64: [f64; N] = mirror::<N>(&Table::<N>::A_F64);
+    pub(crate) const B_F64: [f64; N] = mirror::<N>(&Table::<N>::B_F64);
+    pub(crate) const A_F32: [f32; N] = narrow::<N>(&Self::A_F64);
+    pub(crate) const B_F32: [f32; N] = narrow::<N>(&Self::B_F64);
+}
+
+const fn mirror<const N: usize>(t: &[f64; N]) -> [f64; N] {
+    let mut o = [0.0; N];
+    let lmax = N.isqrt() - 1;
+    let mut l = 0;
+    while l <= lmax {
+        let mut m = 0;
+        while m <= l {
+            o[index(l, m as isize)] = t[index(l, m as isize)];
+            o[index(l, -(m as isize))] = t[index(l, m as isize)];
+            m += 1;
+        }
+        l += 1;
+    }
+    o
+}
+
+/// `√(3/4π)`, correctly rounded: `Y_1^{−1, 0, 1} = √(3/4π)·(y, z, x)`.
+const Y1: f64 = 0.488_602_511_902_919_9;
+
+/// The recurrence above run on whole bands of `Y` itself, for `K` directions at once, into
+/// `out = N` rows of `K` (`out[i·K + j] = Y_i(d_j)`). Since `(C_m, S_m)` does not depend on `l`,
+///
+/// * `Y_l^{±m} = a_lm z Y_{l−1}^{±m} − b_lm Y_{l−2}^{±m}` for `|m| ≤ l − 2`,
+/// * `Y_l^{±(l−1)} = √(2l+1) z Y_{l−1}^{±(l−1)}`,
+/// * `(Y_l^l, Y_l^{−l}) = (d_l x·Y_{l−1}^{l−1} − d_l y·Y_{l−1}^{−(l−1)},
+///   d_l x·Y_{l−1}^{−(l−1)} + d_l y·Y_{l−1}^{l−1})`,
+///
+/// so every coefficient's row is one elementwise pass over all directions reading two earlier
+/// rows of `out`: contiguous loads and stores, the floor's access pattern, vectorised across
+/// directions with no bounds checks in the loop, and no `(C_m, S_m)` or `Q̄` state. Values at
+/// the poles are exact zeros for `m ≠ 0` (`x = y = 0` zeroes the diagonals, and the zeros
+/// propagate). Does nothing on a size mismatch.
+#[inline(always)]
+pub(crate) fn basis_rows_all<T: Real, const N: usize>(x: &[T], y: &[T], z: &[T], out: &mut [T]) {
+    let ta = T::pick(
+        const { &Mirrored::<N>::A_F32 },
+        const { &Mirrored::<N>::A_F64 },
+    );
+    let tb = T::pick(
+        const { &Mirrored::<N>::B_F32 },
+        const { &Mirrored::<N>::B_F64 },
+    );
+    let lmax = N.isqrt() - 1;
+    let k = x.len();
+    if y.len() != k || z.len() != k || N.checked_mul(k) != Some(out.len()) || k == 0 {
+        return;
+    }
+    let k1 = T::from_f64(Y1);
+    let mut rows = out.chunks_exact_mut(k);
+    if let Some(r) = rows.next() {
+        r.fill(T::from_f64(Y00));
+    }
+    for src in [y, z, x].into_iter().take(if lmax >= 1 { 3 } else { 0 }) {
+        if let Some(r) = rows.next() {
+            for (o, &v) in r.iter_mut().zip(src) {
+                *o = k1 * v;
+            }
+        }
+    }
+    let mut l = 2;
+    while l <= lmax {
+        let (r0, r1, r2) = (l * l, (l - 1) * (l - 1), (l - 2) * (l - 2));
+        let Some((done, rest)) = out.split_at_mut_checked(r0 * k) else {
+            break;
+        };
+        let row = |i: usize| done.get(i * k..i * k + k).unwrap_or(&[]);
+        let (Some(a), Some(b)) = (ta.get(r0..r0 + 2 * l + 1), tb.get(r0..r0 + 2 * l + 1)) else {
+            break;
+        };
+        let (s, c) = (row(r1), row(r1 + 2 * l - 2));
+        for (slot, ((o, &a), &b)) in rest.chunks_exact_mut(k).zip(a).zip(b).enumerate() {
+            // The slot's factor of [`Mirrored`]: `d_l` at `m = ±l` (slots 0 and 2l), `√(2l+1)`
+            // at `m = ±(l−1)` (slots 1 and 2l−1), `a_lm` (with `b_lm`) inside.
+            let (d, e) = (a, a);
+            match slot {
+                0 => {
+                    for ((((o, &x), &y), &c), &s) in o.iter_mut().zip(x).zip(y).zip(c).zip(s) {
+                        *o = (d * x) * s + (d * y) * c;
+                    }
+                }
+                1 => {
+                    for ((o, &z), &s) in o.iter_mut().zip(z).zip(s) {
+                        *o = e * z * s;
+                    }
+                }
+                _ if slot == 2 * l - 1 => {
+                    for ((o, &z), &c) in o.iter_mut().zip(z).zip(c) {
+                        *o = e * z * c;
+                    }
+                }
+                _ if slot == 2 * l => {
+                    for ((((o, &x), &y), &c), &s) in o.iter_mut().zip(x).zip(y).zip(c).zip(s) {
+                        *o = (d * x) * c - (d * y) * s;
+                    }
+                    break;
+                }
+                _ => {
+                    let (p1, p2) = (row(r1 + slot - 1), row(r2 + slot - 2));
+                    for (((o, &z), &p1), &p2) in o.iter_mut().zip(z).zip(p1).zip(p2) {
+                        *o = a * z * p1 - b * p2;
+                    }
+                }
+            }
+        }
+        l += 1;
+    }
+}
+
+/// Row `i` (`k` values) of `out` for writing, with read access to every row before it.
+fn split_row<T>(out: &mut [T], k: usize, i: usize) -> Option<(&mut [T], &mut [T])> {
+    let (lo, hi) = out.split_at_mut_checked(i * k)?;
+    Some((lo, hi.get_mut(..k)?))
+}
+
+/// Row `i` of `lo` (`k` values), or an empty slice (never taken: every caller's row exists).
+fn row_of<T>(lo: &[T], k: usize, i: usize) -> &[T] {
+    lo.get(i * k..i * k + k).unwrap_or(&[])
+}
+
+/// [`basis_lanes`] for all `K` directions at once, coefficient by coefficient, bit-identical
+/// to it per direction (the same operations in the same order on every value): `out` holds
+/// `N` rows of `K` (`out[i·K + j] = Y_i(d_j)`), and each step is one elementwise pass over
+/// all directions — contiguous loads and stores, the floor's access pattern, vectorised
+/// across directions with no bounds checks in the loop (blocks of 8 directions, writing `N`
+/// rows `K` values apart, measured 1.7× slower at `L = 16`, `K = 256`).
+///
+/// Column `m ≥ 1` keeps `Q̄_l^m` in row `index(l, m)` until rows `l + 1`, `l + 2` are done,
+/// then turns it into `Q̄_l^m·C_m` there and `Q̄_l^m·S_m` in row `index(l, −m)`; `C_m` and
+/// `S_m` wait in rows `index(L, −m)` and `index(L − 1, −m)`, the column's last two `−m`
+/// rows, which are written last, together with the column's last two `+m` rows. Needs
+/// `L ≥ 2` (the caller's `L ≥ 9`); does nothing on a size mismatch.
+#[inline(always)]
+pub(crate) fn basis_cols_all<T: Real, const N: usize>(x: &[T], y: &[T], z: &[T], out: &mut [T]) {
+    let ta = T::pick(const { &Table::<N>::A_F32 }, const { &Table::<N>::A_F64 });
+    let tb = T::pick(const { &Table::<N>::B_F32 }, const { &Table::<N>::B_F64 });
+    let lmax = N.isqrt() - 1;
+    let k = x.len();
+    if y.len() != k || z.len() != k || N.checked_mul(k) != Some(out.len()) || k == 0 || lmax < 2 {
+        return;
+    }
+    let id = |l: usize, m: usize, neg: bool| {
+        if neg {
+            index(l, -(m as isize))
+        } else {
+            index(l, m as isize)
+        }
+    };
+    let mut qmm = T::ONE;
+    for m in 0..lmax {
+        let (Some(&d), Some(&e)) = (ta.get(id(m, m, false)), ta.get(id(m + 1, m, false))) else {
+            return;
+        };
+        qmm *= d;
+        // The column's first two rows, then the recurrence; for `m ≥ 1` each row two below the
+        // one just computed is final and turns into its `±m` outputs.
+        if let Some((_, o)) = split_row(out, k, id(m, m, false)) {
+            o.fill(qmm);
+        }
+        if let Some((lo, o)) = split_row(out, k, id(m + 1, m, false)) {
+            let p1 = row_of(lo, k, id(m, m, false));
+            let b = tb.get(id(m + 1, m, false)).copied().unwrap_or(T::ZERO);
+            for ((o, &z), &p1) in o.iter_mut().zip(z).zip(p1) {
+                *o = e * z * p1 - b * T::ZERO;
+            }
+        }
+        for l in m + 2..=lmax {
+            let (Some(&a), Some(&b)) = (ta.get(id(l, m, false)), tb.get(id(l, m, false))) else {
+                return;
+            };
+            if m > 0 && l + 2 <= lmax {
+                fused(out, k, lmax, l, m, (a, b), z);
+                continue;
+            }
+            if let Some((lo, o)) = split_row(out, k, id(l, m, false)) {
+                let (p1, p2) = (
+                    row_of(lo, k, id(l - 1, m, false)),
+                    row_of(lo, k, id(l - 2, m, false)),
+                );
+                for (((o, &z), &p1), &p2) in o.iter_mut().zip(z).zip(p1).zip(p2) {
+                    *o = a * z * p1 - b * p2;
+                }
+            }
+            if m > 0 {
+                convert(out, k, lmax, l - 2, m);
+            }
+        }
+        if m == 0 {
+            // `C_1 + i S_1 = (x + iy)(1 + 0i)`, as the chain forms it, into column 1's rows.
+            if let Some((lo, cr)) = split_row(out, k, id(lmax, 1, true)) {
+                if let Some(sr) =
+                    lo.get_mut(id(lmax - 1, 1, true) * k..id(lmax - 1, 1, true) * k + k)
+                {
+                    for ((sr, &x), &y) in sr.iter_mut().zip(x).zip(y) {
+                        *sr = x * T::ZERO + y * T::ONE;
+                    }
+                }
+                for ((cr, &x), &y) in cr.iter_mut().zip(x).zip(y) {
+                    *cr = x * T::ONE - y * T::ZERO;
+                }
+            }
+            continue;
+        }
+        // Next `(C, S)` (or, after column `L − 1`, column `L` itself), then this column's
+        // last two rows.
+        next_column(out, k, lmax, m, x, y, ta, qmm);
+        last_rows(out, k, lmax, m);
+    }
+}
+
+/// Row `l ≤ L − 2` of column `m ≥ 1` and, in the same pass (the `Q̄_{l−2}` it reads is then
+/// final), [`convert`] of row `l − 2`: one read of `Q̄_{l−2}` instead of two.
+#[inline(always)]
+fn fused<T: Real>(
+    out: &mut [T],
+    k: usize,
+    lmax: usize,
+    l: usize,
+    m: usize,
+    (a, b): (T, T),
+    z: &[T],
+) {
+    let mi = m as isize;
+    let (r_neg, r_p2, r_p1, r_out) = (
+        index(l - 2, -mi),
+        index(l - 2, mi),
+        index(l - 1, mi),
+        index(l, mi),
+    );
+    let (s_row, c_row) = (index(lmax - 1, -mi), index(lmax, -mi));
+    let Some((lo, hi)) = out.split_at_mut_checked(s_row * k) else {
+        return;
+    };
+    let (s, c) = (row_of(hi, k, 0), row_of(hi, k, c_row - s_row));
+    let Some((lo, o)) = split_row(lo, k, r_out) else {
+        return;
+    };
+    let Some((lo, mid)) = lo.split_at_mut_checked(r_p2 * k) else {
+        return;
+    };
+    let Some((p2, rest)) = mid.split_at_mut_checked(k) else {
+        return;
+    };
+    let p1 = row_of(rest, k, r_p1 - r_p2 - 1);
+    let Some(n) = lo.get_mut(r_neg * k..r_neg * k + k) else {
+        return;
+    };
+    for ((((((o, p2), n), &p1), &z), &c), &s) in o
+        .iter_mut()
+        .zip(p2.iter_mut())
+        .zip(n.iter_mut())
+        .zip(p1)
+        .zip(z)
+        .zip(c)
+        .zip(s)
+    {
+        let q2 = *p2;
+        *o = a * z * p1 - b * q2;
+        (*p2, *n) = (q2 * c, q2 * s);
+    }
+}
+
+/// Row `index(l, m)` holds `Q̄_l^m`: write `Q̄·C_m` there and `Q̄·S_m` to row `index(l, −m)`
+/// (`l ≤ L − 2`; `C_m`, `S_m` in rows `index(L, −m)`, `index(L − 1, −m)`).
+#[inline(always)]
+fn convert<T: Real>(out: &mut [T], k: usize, lmax: usize, l: usize, m: usize) {
+    let (s_row, c_row) = (index(lmax - 1, -(m as isize)), index(lmax, -(m as isize)));
+    let Some((lo, hi)) = out.split_at_mut_checked(s_row * k) else {
+        return;
+    };
+    let (s, c) = (row_of(hi, k, 0), row_of(hi, k, c_row - s_row));
+    let (neg, pos) = (index(l, -(m as isize)), index(l, m as isize));
+    let Some((lo2, p)) = split_row(lo, k, pos) else {
+        return;
+    };
+    let Some(n) = lo2.get_mut(neg * k..neg * k + k) else {
+        return;
+    };
+    for (((p, n), &c), &s) in p.iter_mut().zip(n.iter_mut()).zip(c).zip(s) {
+        let q = *p;
+        (*p, *n) = (q * c, q * s);
+    }
+}
+
+/// After column `m ≥ 1`: `(C_{m+1}, S_{m+1})` from `(C_m, S_m)` into column `m + 1`'s rows,
+/// or, for `m = L − 1`, column `L` itself (`Y_L^{±L} = Q̄_L^L·(C_L, S_L)`).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn next_column<T: Real>(
+    out: &mut [T],
+    k: usize,
+    lmax: usize,
+    m: usize,
+    x: &[T],
+    y: &[T],
+    ta: &[T],
+    qmm: T,
+) {
+    let (s_row, c_row) = (index(lmax - 1, -(m as isize)), index(lmax, -(m as isize)));
+    let Some((lo, hi)) = out.split_at_mut_checked(s_row * k) else {
+        return;
+    };
+    if m + 1 < lmax {
+        // Rows: `S_{m+1}` just below `S_m`; `C_{m+1}` just below `C_m` (2L rows above `S_m`).
+        let Some(sn) = lo.get_mut(lo.len().saturating_sub(k)..) else {
+            return;
+        };
+        let Some((h1, h2)) = hi.split_at_mut_checked((c_row - 1 - s_row) * k) else {
+            return;
+        };
+        let (s, (cn, c)) = (row_of(h1, k, 0), h2.split_at_mut(k.min(h2.len())));
+        for (((((sn, cn), &c), &s), &x), &y) in sn
+            .iter_mut()
+            .zip(cn.iter_mut())
+            .zip(c.iter())
+            .zip(s)
+            .zip(x)
+            .zip(y)
+        {
+            (*cn, *sn) = (x * c - y * s, x * s + y * c);
+        }
+    } else if let Some(&d) = ta.get(index(lmax, lmax as isize)) {
+        // `m = L − 1`: rows `index(L, −L)` (just below `C_{L−1}`) and `index(L, L)`.
+        let q = qmm * d;
+        let Some((h0, h1)) = hi.split_at_mut_checked((c_row - 1 - s_row) * k) else {
+            return;
+        };
+        let s_prev = row_of(h0, k, 0);
+        let Some((yn, rest)) = h1.split_at_mut_checked(k) else {
+            return;
+        };
+        let (c_prev, rest) = rest.split_at_mut(k.min(rest.len()));
+        let Some(yp) = rest.get_mut((2 * lmax - 2) * k..(2 * lmax - 1) * k) else {
+            return;
+        };
+        for (((((yn, yp), &c), &s), &x), &y) in yn
+            .iter_mut()
+            .zip(yp.iter_mut())
+            .zip(c_prev.iter())
+            .zip(s_prev)
+            .zip(x)
+            .zip(y)
+        {
+            let (cl, sl) = (x * c - y * s, x * s + y * c);
+            (*yp, *yn) = (q * cl, q * sl);
+        }
+    }
+}
+
+/// Column `m`'s rows `L − 1` and `L`: `Q̄·C_m` and `Q̄·S_m`, overwriting the `C_m`, `S_m`
+/// they are made from (one pass, every value read before its slot is written).
+#[inline(always)]
+fn last_rows<T: Real>(out: &mut [T], k: usize, lmax: usize, m: usize) {
+    let mi = m as isize;
+    let rows = [
+        index(lmax - 1, -mi),
+        index(lmax - 1, mi),
+        index(lmax, -mi),
+        index(lmax, mi),
+    ];
+    let Some((r01, r23)) = out.split_at_mut_checked(rows[2] * k) else {
+        return;
+    };
+    let Some((r0, r1)) = r01.split_at_mut_checked(rows[1] * k) else {
+        return;
+    };
+    let Some((r2, r3)) = r23.split_at_mut_checked((rows[3] - rows[2]) * k) else {
+        return;
+    };
+    let (Some(s), Some(qa), Some(c), Some(qb)) = (
+        r0.get_mut(rows[0] * k..rows[0] * k + k),
+        r1.get_mut(..k),
+        r2.get_mut(..k),
+        r3.get_mut(..k),
+    ) else {
+        return;
+    };
+    for (((s, qa), c), qb) in s
+        .iter_mut()
+        .zip(qa.iter_mut())
+        .zip(c.iter_mut())
+        .zip(qb.iter_mut())
+    {
+        let (cv, sv, a, b) = (*c, *s, *qa, *qb);
+        (*qa, *s, *qb, *c) = (a * cv, a * sv, b * cv, b * sv);
+    }
 }
 
 /// The recurrence on `W` directions at once, lane `j` of every array being direction `j`:
@@ -242,6 +896,60 @@ mod tests {
                 assert!((r - hw).abs() <= hw * f64::EPSILON, "{p}/{q}: {r} vs {hw}");
             }
         }
+    }
+
+    #[test]
+    fn blocked_layout_fits_for_every_recurrence_band_limit() {
+        for l in 9..=64 {
+            for k in [2, 4] {
+                assert!(blocked_len(l, k) <= (l + 1) * (l + 1), "L = {l}, K = {k}");
+            }
+        }
+    }
+
+    /// The blocked evaluator against the column-by-column one it must equal bit for bit.
+    fn blocked_matches_lanes<T: Real, const N: usize>() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut dirs = [
+            [0.0f64, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ]
+        .to_vec();
+        for _ in 0..50 {
+            let v = [next(), next(), next()];
+            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            dirs.push(v.map(|c| c / n));
+        }
+        for d in dirs {
+            let [x, y, z] = d.map(T::from_f64);
+            let mut got = [T::ZERO; N];
+            basis(x, y, z, &mut got);
+            let mut want = [T::ZERO; N];
+            basis_lanes::<T, N, 1>([x], [y], [z], |i, [v]| want[i] = v);
+            for i in 0..N {
+                assert!(got[i] == want[i], "{} N = {N} at {d:?}: Y_{i}", T::NAME);
+            }
+        }
+    }
+
+    #[test]
+    fn blocked_evaluation_is_bit_identical_to_the_column_loop() {
+        blocked_matches_lanes::<f32, { crate::coeff_count(9) }>();
+        blocked_matches_lanes::<f32, { crate::coeff_count(13) }>();
+        blocked_matches_lanes::<f32, { crate::coeff_count(64) }>();
+        blocked_matches_lanes::<f64, { crate::coeff_count(10) }>();
+        blocked_matches_lanes::<f64, { crate::coeff_count(17) }>();
+        blocked_matches_lanes::<f64, { crate::coeff_count(64) }>();
+        blocked_matches_lanes::<f32, { crate::coeff_count(2) }>();
+        blocked_matches_lanes::<f64, { crate::coeff_count(5) }>();
     }
 
     #[test]

@@ -199,8 +199,8 @@ fn a_nan_direction_poisons_only_its_own_outputs() {
         assert!((out[i * 3] - want[0][i]).abs() <= 1e-16, "+z, Y_{i}");
         assert!((out[i * 3 + 2] - want[1][i]).abs() <= 1e-16, "+x, Y_{i}");
     }
-    // The NaN is in x, so the outputs that involve x (Y_1,−1 = q·Im(x + iy), Y_11 = q·Re) are
-    // NaN; Y_00 (a constant) and Y_10 (z only) stay finite.
-    assert!(out[3 + 1].is_nan() && out[3 * 3 + 1].is_nan());
-    assert!(out[1].is_finite() && out[2 * 3 + 1].is_finite());
+    // The NaN is in x, so the output that involves x (Y_11 = √(3/4π)·x) is NaN; Y_00 (a
+    // constant), Y_1,−1 (y only) and Y_10 (z only) stay finite.
+    assert!(out[3 * 3 + 1].is_nan());
+    assert!(out[1].is_finite() && out[3 + 1].is_finite() && out[2 * 3 + 1].is_finite());
 }
