@@ -13,7 +13,7 @@
 //!
 //! ## Methods
 //!
-//! * **Sampling** ([`Rotation::rotate_sampling`], the default for `L ≤ 12` in f32, `≤ 10` in f64):
+//! * **Sampling** ([`Rotation::rotate_sampling`], the default for `L ≤ 16` in f32, `≤ 10` in f64):
 //!   for each band `l ≥ 2`, `2l+1` stored directions `p_i` with `A_in = Y_ln(p_i)`;
 //!   `g_l = A⁻¹ c` with `c_i = Σ_m f_lm Y_lm(Rᵀ p_i)`, the band evaluated at the inverse-rotated
 //!   directions. Only band `l` is evaluated there: by generated straight-line code in the
@@ -68,14 +68,17 @@
 //!
 //! | L | 2 | 4 | 6 | 8 | 10 | 12 | 16 |
 //! |---|---|---|---|---|---|---|---|
-//! | sampling | 0.018 / 0.029 | 0.088 / 0.150 | 0.28 / 0.60 | 0.58 / 1.25 | 2.00 / 3.16 | 4.35 / 8.92 | 18.2 / 28.1 |
-//! | recurrence | 0.18 / 0.17 | 0.83 / 0.67 | 2.16 / 1.63 | 3.86 / 5.06 | 6.56 / 4.58 | 8.55 / 10.5 | 20.4 / 19.7 |
+//! | sampling | 0.018 / 0.029 | 0.088 / 0.150 | 0.28 / 0.60 | 0.58 / 1.25 | 2.53 / 4.59 | 3.82 / 7.27 | 11.7 / 17.1 |
+//! | recurrence | 0.18 / 0.17 | 0.83 / 0.67 | 2.16 / 1.63 | 3.86 / 5.06 | 6.99 / 4.31 | 9.72 / 7.29 | 24.3 / 15.2 |
+//!
+//! (Columns 10–16: a later, quiet run, after bands 9–16 stopped forming the lower bands.)
 //!
 //! Sampling evaluates band `l` at `2l+1` directions, `O(l)` each for `l ≤ 8` (straight-line
-//! code) and `O(l²)` above (the recurrence through bands `≤ l`), so `O(L³)` to `O(L⁴)` in all;
+//! code) and `O(l²)` above (the column recurrence down to band `l`, only band `l` formed), so
+//! `O(L³)` to `O(L⁴)` in all;
 //! the recurrence is `O(1)` per entry, `O(L³)`, with a larger constant. So
 //! [`Rotation::rotate`] and [`Rotation::rotate_channels`] sample for
-//! `L ≤` [`SAMPLING_MAX_L_F32`] `= 12` in f32 (at `L = 16` the two are within the noise) and
+//! `L ≤` [`SAMPLING_MAX_L_F32`] `= 16` in f32 (every stored band; 2.1× faster at `L = 16`) and
 //! `L ≤` [`SAMPLING_MAX_L_F64`] `= 10` in f64. Building the explicit matrix crosses over earlier,
 //! because sampling then needs the `(2l+1)³` product `A⁻¹C`: in f32 sampling is faster up to
 //! `L = 8` (2.2 against 3.5 µs; 8.1 against 6.2 at `L = 10`), in f64 up to `L = 5` (0.73
@@ -96,7 +99,7 @@ use crate::{coeff_count, Direction, Error, Real, Sh};
 /// The largest band limit for which [`Rotation::rotate`] and [`Rotation::rotate_channels`]
 /// use the sampling method in `f32` (the measured crossover, see the module docs); above it
 /// the Ivanic–Ruedenberg recurrence is as fast or faster.
-pub const SAMPLING_MAX_L_F32: usize = 12;
+pub const SAMPLING_MAX_L_F32: usize = 16;
 
 /// [`SAMPLING_MAX_L_F32`] for `f64`, where the recurrence catches up sooner (measured: it is
 /// 30 % slower at `L = 10`, within the noise at `L = 12`, 30 % faster at `L = 16`).

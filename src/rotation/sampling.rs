@@ -14,7 +14,8 @@ use core::ops::{Add, Mul, Sub};
 
 use super::Rotation;
 use crate::generated::rotation as tables;
-use crate::recurrence::basis_lanes;
+use crate::recurrence::Table;
+use crate::sh::index;
 use crate::{Real, Sh};
 
 /// A band's directions are evaluated in groups of `G`: 4 (one SIMD register of `f32`, two of
@@ -89,8 +90,13 @@ pub(crate) trait Poly<const W: usize> {
     fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; W];
 }
 
-/// Band `L` by the recurrence over all bands `≤ L` (`NL = (L+1)²`), for the stored bands
-/// without generated code.
+/// Band `L` by the recurrence of `crate::recurrence` (`NL = (L+1)²`, its table), for the
+/// stored bands without generated code.
+///
+/// Only band `L` is formed: each column `m` runs `Q̄_l^m = a_lm z Q̄_{l−1}^m − b_lm Q̄_{l−2}^m`
+/// down to `l = L` and only `Q̄_L^m` is multiplied by `(C_m, S_m)`, instead of forming (and
+/// dropping) every band `≤ L` at every direction; the operations on the kept values are those
+/// of `basis_lanes` in the same order, so the values are bit-identical to it.
 pub(crate) struct Recur<const L: usize, const NL: usize>;
 
 impl<const L: usize, const NL: usize, const W: usize> Poly<W> for Recur<L, NL> {
@@ -105,12 +111,42 @@ impl<const L: usize, const NL: usize, const W: usize> Poly<W> for Recur<L, NL> {
 
     #[inline(always)]
     fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; W] {
+        let ta = T::pick(const { &Table::<NL>::A_F32 }, const { &Table::<NL>::A_F64 });
+        let tb = T::pick(const { &Table::<NL>::B_F32 }, const { &Table::<NL>::B_F64 });
         let mut out = [V::splat(T::ZERO); W];
-        basis_lanes::<T, NL, P>(x.0, y.0, z.0, |i, v| {
-            if let Some(o) = i.checked_sub(L * L).and_then(|n| out.get_mut(n)) {
-                *o = V(v);
+        let (mut c, mut s) = (V::splat(T::ONE), V::splat(T::ZERO));
+        let mut qmm = T::ONE;
+        for m in 0..=L {
+            let Some(&d) = ta.get(index(m, m as isize)) else {
+                break;
+            };
+            qmm *= d;
+            if m > 0 {
+                (c, s) = (x * c - y * s, x * s + y * c);
             }
-        });
+            let (mut q2, mut q1) = (V::splat(T::ZERO), V::splat(qmm));
+            for l in m + 1..=L {
+                let i = index(l, m as isize);
+                let (Some(&a), Some(&b)) = (ta.get(i), tb.get(i)) else {
+                    break;
+                };
+                let q = V::splat(a) * z * q1 - V::splat(b) * q2;
+                (q2, q1) = (q1, q);
+            }
+            // `out[L ± m]` is `Y_{L, ±m}`; both indices are below `W = 2L+1` for `m ≤ L`.
+            if m == 0 {
+                if let Some(o) = out.get_mut(L) {
+                    *o = q1;
+                }
+            } else {
+                if let Some(o) = out.get_mut(L + m) {
+                    *o = q1 * c;
+                }
+                if let Some(o) = out.get_mut(L - m) {
+                    *o = q1 * s;
+                }
+            }
+        }
         out
     }
 }

@@ -4,14 +4,14 @@
 # Prints a Markdown table and, on the M4F (the core the budget is stated for), reports the L = 2
 # micromath figure of the largest operation set against its goal (2 KiB, not yet met: the
 # checked quaternion, the exact-identity test and band 2's point loop and tables are ~1 KiB)
-# and FAILS if it exceeds the regression ceiling (2.75 KiB, the measured 2632 B plus ~7 %), so
+# and FAILS if it exceeds the regression ceiling (2600 B, the measured 2428 B plus ~7 %), so
 # growth is caught while the goal stays visible.
 # Run from anywhere; it cds here for .cargo/config.toml.
 set -euo pipefail
 cd "$(dirname "$0")"
 target=${1:-thumbv7em-none-eabihf}
 goal=2048
-budget=2816
+budget=2600
 probes=(eval eval_project eval_project_rotate)
 bins=(baseline "${probes[@]}")
 bin_args=()
