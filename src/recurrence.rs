@@ -811,6 +811,21 @@ pub(crate) fn basis_lanes<T: Real, const N: usize, const W: usize>(
     x: [T; W],
     y: [T; W],
     z: [T; W],
+    emit: impl FnMut(usize, [T; W]),
+) {
+    bands_from_lanes::<T, N, W>(0, x, y, z, emit);
+}
+
+/// [`basis_lanes`] for the bands `l ≥ first` only: the columns still run the recurrence from
+/// their diagonal, but the values of lower bands are neither multiplied by `(C_m, S_m)` nor
+/// emitted (the rotation code needs band `L` alone at its directions). The emitted values are
+/// bit-identical to [`basis_lanes`]'s.
+#[inline(always)]
+pub(crate) fn bands_from_lanes<T: Real, const N: usize, const W: usize>(
+    first: usize,
+    x: [T; W],
+    y: [T; W],
+    z: [T; W],
     mut emit: impl FnMut(usize, [T; W]),
 ) {
     let ta = T::pick(const { &Table::<N>::A_F32 }, const { &Table::<N>::A_F64 });
@@ -848,11 +863,13 @@ pub(crate) fn basis_lanes<T: Real, const N: usize, const W: usize>(
                 (q2, q1) = (q1, q);
                 q
             };
-            if m == 0 {
-                emit(i, q);
-            } else {
-                emit(i, lanes(|j| q[j] * c[j]));
-                emit(index(l, -(m as isize)), lanes(|j| q[j] * s[j]));
+            if l >= first {
+                if m == 0 {
+                    emit(i, q);
+                } else {
+                    emit(i, lanes(|j| q[j] * c[j]));
+                    emit(index(l, -(m as isize)), lanes(|j| q[j] * s[j]));
+                }
             }
             l += 1;
         }

@@ -467,6 +467,11 @@ fn array(s: &mut String, doc: &str, name: &str, ty: &str, vals: &[f64], per_row:
 /// evaluate by the crate's recurrence (`Recur`). The same limit as the unrolled evaluation.
 pub const MAX_POLY_L: usize = crate::eval::MAX_UNROLLED_L;
 
+/// Bands whose one-vector rotation folds the coefficients into the evaluation (`Poly::dot`
+/// generated); above it the channels share the band's values (measured in `sampling.rs`), so
+/// those bands get only `values` and the trait's default `dot`.
+pub const FOLD_MAX_L: usize = 3;
+
 /// `Q̄_l^m` of band `l` for `m = 0..=l` in the homogeneous form of `codegen/src/eval.rs`:
 /// `(c_k)` of `z^p Σ_k c_k t^k u^(n−k)` and `p`.
 fn band_columns(l: usize) -> Vec<(Vec<Dd>, usize)> {
@@ -544,13 +549,45 @@ fn prelude(s: &mut String, l: usize) {
 fn poly(s: &mut String, l: usize) {
     let w = 2 * l + 1;
     let cols = band_columns(l);
-    let lit = crate::eval::lit;
     writeln!(
         s,
         "\n/// Band {l}, straight-line: `Y_l^{{±m}} = Q̄_l^m · (C_m, S_m)` in homogeneous form.\n\
          pub(crate) struct Band{l};\n\n\
-         impl Poly<{w}> for Band{l} {{\n\
-         \x20   #[inline(always)]\n\
+         impl Poly<{w}> for Band{l} {{"
+    )
+    .unwrap();
+    if l <= FOLD_MAX_L {
+        fold(s, l, w, &cols);
+    }
+    writeln!(
+        s,
+        "\x20   #[inline(always)]\n\
+         \x20   fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; {w}] {{\n\
+         \x20       let k = |v: f64| V::<T, P>::splat(T::from_f64(v));"
+    )
+    .unwrap();
+    prelude(s, l);
+    writeln!(s, "        let mut o = [k(0.0); {w}];").unwrap();
+    for (m, (c, p)) in cols.iter().enumerate() {
+        let q = times_z(horner(c, false), *p == 1).expect("not monic");
+        if m == 0 {
+            writeln!(s, "        o[{l}] = {q};").unwrap();
+        } else {
+            writeln!(s, "        let q{m} = {q};").unwrap();
+            writeln!(s, "        o[{}] = q{m} * c{m};", l + m).unwrap();
+            writeln!(s, "        o[{}] = q{m} * s{m};", l - m).unwrap();
+        }
+    }
+    writeln!(s, "        o\n    }}\n}}").unwrap();
+}
+
+/// The folded `dot` of band `l`: `Σ_m Q̄_l^m·(f_{+m} C_m + f_{−m} S_m)`, `Q̄`'s leading constant
+/// moved into `f`.
+fn fold(s: &mut String, l: usize, w: usize, cols: &[(Vec<Dd>, usize)]) {
+    let lit = crate::eval::lit;
+    writeln!(
+        s,
+        "\x20   #[inline(always)]\n\
          \x20   fn dot<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>, f: &[T; {w}]) -> V<T, P> {{\n\
          \x20       let k = |v: f64| V::<T, P>::splat(T::from_f64(v));\n\
          \x20       let kf = |a: T, v: f64| V::<T, P>::splat(a * T::from_f64(v));"
@@ -581,27 +618,7 @@ fn poly(s: &mut String, l: usize) {
             (false, true) => writeln!(s, "        acc + {term}").unwrap(),
         }
     }
-    writeln!(
-        s,
-        "    }}\n\n\
-         \x20   #[inline(always)]\n\
-         \x20   fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; {w}] {{\n\
-         \x20       let k = |v: f64| V::<T, P>::splat(T::from_f64(v));"
-    )
-    .unwrap();
-    prelude(s, l);
-    writeln!(s, "        let mut o = [k(0.0); {w}];").unwrap();
-    for (m, (c, p)) in cols.iter().enumerate() {
-        let q = times_z(horner(c, false), *p == 1).expect("not monic");
-        if m == 0 {
-            writeln!(s, "        o[{l}] = {q};").unwrap();
-        } else {
-            writeln!(s, "        let q{m} = {q};").unwrap();
-            writeln!(s, "        o[{}] = q{m} * c{m};", l + m).unwrap();
-            writeln!(s, "        o[{}] = q{m} * s{m};", l - m).unwrap();
-        }
-    }
-    writeln!(s, "        o\n    }}\n}}").unwrap();
+    writeln!(s, "    }}\n").unwrap();
 }
 
 /// Source text of `src/generated/rotation.rs`.
@@ -622,6 +639,11 @@ pub fn source() -> String {
     writeln!(
         s,
         "/// The largest band with a stored direction set.\npub(crate) const MAX_TABLE_L: usize = {MAX_TABLE_L};\n"
+    )
+    .unwrap();
+    writeln!(
+        s,
+        "/// The largest band whose `BandL` has the folded `Poly::dot` (see `sampling::Direct`).\npub(crate) const FOLD_MAX_L: usize = {FOLD_MAX_L};\n"
     )
     .unwrap();
     let mut kappas = vec![1.0, 1.0];

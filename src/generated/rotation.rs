@@ -13,6 +13,9 @@ use crate::Real;
 /// The largest band with a stored direction set.
 pub(crate) const MAX_TABLE_L: usize = 16;
 
+/// The largest band whose `BandL` has the folded `Poly::dot` (see `sampling::Direct`).
+pub(crate) const FOLD_MAX_L: usize = 3;
+
 /// `κ₂(A_l)` of the stored sets, `l = 0..=MAX_TABLE_L` (bands 0 and 1 need no set: 1).
 pub(crate) const KAPPA: [f64; 17] = [1.0, 1.0, 1.5484819679249646, 1.6866365139097483, 2.024448714976797, 2.2293137902578, 2.46755783786882, 2.5395275229558543, 2.861755492902226, 2.969728860835258, 3.077333209312756, 3.3220007159704563, 3.4567428974417744, 3.6002227165440264, 3.7478296979998027, 3.789739631392763, 3.8703922950420373];
 
@@ -2330,23 +2333,6 @@ pub(crate) struct Band4;
 
 impl Poly<9> for Band4 {
     #[inline(always)]
-    fn dot<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>, f: &[T; 9]) -> V<T, P> {
-        let k = |v: f64| V::<T, P>::splat(T::from_f64(v));
-        let kf = |a: T, v: f64| V::<T, P>::splat(a * T::from_f64(v));
-        let (t, u1) = (z * z, x * x + y * y);
-        let u2 = u1 * u1;
-        let (c1, s1) = (x, y);
-        let (c2, s2) = ((x - y) * (x + y), (x + x) * y);
-        let (c3, s3) = (x * c2 - y * s2, x * s2 + y * c2);
-        let (c4, s4) = (x * c3 - y * s3, x * s3 + y * c3);
-        let acc = kf(f[4], 0.8462843753216345) * ((t + k(-3.0) * u1) * t + k(0.375) * u2);
-        let acc = acc + ((t + k(-0.75) * u1) * z) * (kf(f[5], 2.676186174229157) * c1 + kf(f[3], 2.676186174229157) * s1);
-        let acc = acc + (t + k(-0.16666666666666666) * u1) * (kf(f[6], 2.8385240872726802) * c2 + kf(f[2], 2.8385240872726802) * s2);
-        let acc = acc + z * (kf(f[7], 1.7701307697799304) * c3 + kf(f[1], 1.7701307697799304) * s3);
-        acc + kf(f[8], 0.6258357354491761) * c4 + kf(f[0], 0.6258357354491761) * s4
-    }
-
-    #[inline(always)]
     fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; 9] {
         let k = |v: f64| V::<T, P>::splat(T::from_f64(v));
         let (t, u1) = (z * z, x * x + y * y);
@@ -2377,25 +2363,6 @@ impl Poly<9> for Band4 {
 pub(crate) struct Band5;
 
 impl Poly<11> for Band5 {
-    #[inline(always)]
-    fn dot<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>, f: &[T; 11]) -> V<T, P> {
-        let k = |v: f64| V::<T, P>::splat(T::from_f64(v));
-        let kf = |a: T, v: f64| V::<T, P>::splat(a * T::from_f64(v));
-        let (t, u1) = (z * z, x * x + y * y);
-        let u2 = u1 * u1;
-        let (c1, s1) = (x, y);
-        let (c2, s2) = ((x - y) * (x + y), (x + x) * y);
-        let (c3, s3) = (x * c2 - y * s2, x * s2 + y * c2);
-        let (c4, s4) = (x * c3 - y * s3, x * s3 + y * c3);
-        let (c5, s5) = (x * c4 - y * s4, x * s4 + y * c4);
-        let acc = kf(f[5], 0.9356025796273888) * (((t + k(-5.0) * u1) * t + k(1.875) * u2) * z);
-        let acc = acc + ((t + k(-1.5) * u1) * t + k(0.125) * u2) * (kf(f[6], 3.6235732095655755) * c1 + kf(f[4], 3.6235732095655755) * s1);
-        let acc = acc + ((t + k(-0.5) * u1) * z) * (kf(f[7], 4.793536784973324) * c2 + kf(f[3], 4.793536784973324) * s2);
-        let acc = acc + (t + k(-0.125) * u1) * (kf(f[8], 3.913906395482003) * c3 + kf(f[2], 3.913906395482003) * s3);
-        let acc = acc + z * (kf(f[9], 2.075662314881041) * c4 + kf(f[1], 2.075662314881041) * s4);
-        acc + kf(f[10], 0.6563820568401701) * c5 + kf(f[0], 0.6563820568401701) * s5
-    }
-
     #[inline(always)]
     fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; 11] {
         let k = |v: f64| V::<T, P>::splat(T::from_f64(v));
@@ -2431,28 +2398,6 @@ impl Poly<11> for Band5 {
 pub(crate) struct Band6;
 
 impl Poly<13> for Band6 {
-    #[inline(always)]
-    fn dot<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>, f: &[T; 13]) -> V<T, P> {
-        let k = |v: f64| V::<T, P>::splat(T::from_f64(v));
-        let kf = |a: T, v: f64| V::<T, P>::splat(a * T::from_f64(v));
-        let (t, u1) = (z * z, x * x + y * y);
-        let u2 = u1 * u1;
-        let u3 = u1 * u2;
-        let (c1, s1) = (x, y);
-        let (c2, s2) = ((x - y) * (x + y), (x + x) * y);
-        let (c3, s3) = (x * c2 - y * s2, x * s2 + y * c2);
-        let (c4, s4) = (x * c3 - y * s3, x * s3 + y * c3);
-        let (c5, s5) = (x * c4 - y * s4, x * s4 + y * c4);
-        let (c6, s6) = (x * c5 - y * s5, x * s5 + y * c5);
-        let acc = kf(f[6], 1.0171072362820548) * (((t + k(-7.5) * u1) * t + k(5.625) * u2) * t + k(-0.3125) * u3);
-        let acc = acc + (((t + k(-2.5) * u1) * t + k(0.625) * u2) * z) * (kf(f[7], 4.660970900149851) * c1 + kf(f[5], 4.660970900149851) * s1);
-        let acc = acc + ((t + k(-1.0) * u1) * t + k(0.0625) * u2) * (kf(f[8], 7.369642076119388) * c2 + kf(f[4], 7.369642076119388) * s2);
-        let acc = acc + ((t + k(-0.375) * u1) * z) * (kf(f[9], 7.369642076119388) * c3 + kf(f[3], 7.369642076119388) * s3);
-        let acc = acc + (t + k(-0.1) * u1) * (kf(f[10], 5.045649007287242) * c4 + kf(f[2], 5.045649007287242) * s4);
-        let acc = acc + z * (kf(f[11], 2.366619162231752) * c5 + kf(f[1], 2.366619162231752) * s5);
-        acc + kf(f[12], 0.6831841051919143) * c6 + kf(f[0], 0.6831841051919143) * s6
-    }
-
     #[inline(always)]
     fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; 13] {
         let k = |v: f64| V::<T, P>::splat(T::from_f64(v));
@@ -2493,30 +2438,6 @@ impl Poly<13> for Band6 {
 pub(crate) struct Band7;
 
 impl Poly<15> for Band7 {
-    #[inline(always)]
-    fn dot<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>, f: &[T; 15]) -> V<T, P> {
-        let k = |v: f64| V::<T, P>::splat(T::from_f64(v));
-        let kf = |a: T, v: f64| V::<T, P>::splat(a * T::from_f64(v));
-        let (t, u1) = (z * z, x * x + y * y);
-        let u2 = u1 * u1;
-        let u3 = u1 * u2;
-        let (c1, s1) = (x, y);
-        let (c2, s2) = ((x - y) * (x + y), (x + x) * y);
-        let (c3, s3) = (x * c2 - y * s2, x * s2 + y * c2);
-        let (c4, s4) = (x * c3 - y * s3, x * s3 + y * c3);
-        let (c5, s5) = (x * c4 - y * s4, x * s4 + y * c4);
-        let (c6, s6) = (x * c5 - y * s5, x * s5 + y * c5);
-        let (c7, s7) = (x * c6 - y * s6, x * s6 + y * c6);
-        let acc = kf(f[7], 1.0925484305920792) * ((((t + k(-10.5) * u1) * t + k(13.125) * u2) * t + k(-2.1875) * u3) * z);
-        let acc = acc + (((t + k(-3.75) * u1) * t + k(1.875) * u2) * t + k(-0.078125) * u3) * (kf(f[8], 5.7812228852811085) * c1 + kf(f[6], 5.7812228852811085) * s1);
-        let acc = acc + (((t + k(-1.6666666666666667) * u1) * t + k(0.3125) * u2) * z) * (kf(f[9], 10.620784618679583) * c2 + kf(f[5], 10.620784618679583) * s2);
-        let acc = acc + ((t + k(-0.75) * u1) * t + k(0.0375) * u2) * (kf(f[10], 12.516714708983523) * c3 + kf(f[4], 12.516714708983523) * s3);
-        let acc = acc + ((t + k(-0.3) * u1) * z) * (kf(f[11], 10.378311574405206) * c4 + kf(f[3], 10.378311574405206) * s4);
-        let acc = acc + (t + k(-0.08333333333333333) * u1) * (kf(f[12], 6.226986944643124) * c5 + kf(f[2], 6.226986944643124) * s5);
-        let acc = acc + z * (kf(f[13], 2.6459606618019) * c6 + kf(f[1], 2.6459606618019) * s6);
-        acc + kf(f[14], 0.7071627325245962) * c7 + kf(f[0], 0.7071627325245962) * s7
-    }
-
     #[inline(always)]
     fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; 15] {
         let k = |v: f64| V::<T, P>::splat(T::from_f64(v));
@@ -2561,33 +2482,6 @@ impl Poly<15> for Band7 {
 pub(crate) struct Band8;
 
 impl Poly<17> for Band8 {
-    #[inline(always)]
-    fn dot<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>, f: &[T; 17]) -> V<T, P> {
-        let k = |v: f64| V::<T, P>::splat(T::from_f64(v));
-        let kf = |a: T, v: f64| V::<T, P>::splat(a * T::from_f64(v));
-        let (t, u1) = (z * z, x * x + y * y);
-        let u2 = u1 * u1;
-        let u3 = u1 * u2;
-        let u4 = u2 * u2;
-        let (c1, s1) = (x, y);
-        let (c2, s2) = ((x - y) * (x + y), (x + x) * y);
-        let (c3, s3) = (x * c2 - y * s2, x * s2 + y * c2);
-        let (c4, s4) = (x * c3 - y * s3, x * s3 + y * c3);
-        let (c5, s5) = (x * c4 - y * s4, x * s4 + y * c4);
-        let (c6, s6) = (x * c5 - y * s5, x * s5 + y * c5);
-        let (c7, s7) = (x * c6 - y * s6, x * s6 + y * c6);
-        let (c8, s8) = (x * c7 - y * s7, x * s7 + y * c7);
-        let acc = kf(f[8], 1.1631066229203195) * ((((t + k(-14.0) * u1) * t + k(26.25) * u2) * t + k(-8.75) * u3) * t + k(0.2734375) * u4);
-        let acc = acc + ((((t + k(-5.25) * u1) * t + k(4.375) * u2) * t + k(-0.546875) * u3) * z) * (kf(f[9], 6.978639737521918) * c1 + kf(f[7], 6.978639737521918) * s1);
-        let acc = acc + (((t + k(-2.5) * u1) * t + k(0.9375) * u2) * t + k(-0.03125) * u3) * (kf(f[10], 14.596872269917103) * c2 + kf(f[6], 14.596872269917103) * s2);
-        let acc = acc + (((t + k(-1.25) * u1) * t + k(0.1875) * u2) * z) * (kf(f[11], 19.764258484728707) * c3 + kf(f[5], 19.764258484728707) * s3);
-        let acc = acc + ((t + k(-0.6) * u1) * t + k(0.025) * u2) * (kf(f[12], 19.13666099037323) * c4 + kf(f[4], 19.13666099037323) * s4);
-        let acc = acc + ((t + k(-0.25) * u1) * z) * (kf(f[13], 13.799642488392433) * c5 + kf(f[3], 13.799642488392433) * s5);
-        let acc = acc + (t + k(-0.07142857142857142) * u1) * (kf(f[14], 7.452658724833596) * c6 + kf(f[2], 7.452658724833596) * s6);
-        let acc = acc + z * (kf(f[15], 2.9157066406993195) * c7 + kf(f[1], 2.9157066406993195) * s7);
-        acc + kf(f[16], 0.7289266601748299) * c8 + kf(f[0], 0.7289266601748299) * s8
-    }
-
     #[inline(always)]
     fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; 17] {
         let k = |v: f64| V::<T, P>::splat(T::from_f64(v));

@@ -14,8 +14,7 @@ use core::ops::{Add, Mul, Sub};
 
 use super::Rotation;
 use crate::generated::rotation as tables;
-use crate::recurrence::Table;
-use crate::sh::index;
+use crate::recurrence::bands_from_lanes;
 use crate::{Real, Sh};
 
 /// A band's directions are evaluated in groups of `G`: 4 (one SIMD register of `f32`, two of
@@ -83,70 +82,34 @@ impl<T: Real, const P: usize> Mul for V<T, P> {
 
 /// Band `l` (`W = 2l+1` functions) of the basis at `P` unit vectors, lane by lane.
 pub(crate) trait Poly<const W: usize> {
-    /// `Σ_n f_n Y_{l, n−l}` at each lane's direction, `f` folded into the evaluation (used
-    /// in the bands where that beats [`Poly::values`] and a dot product, see [`Direct`]).
-    fn dot<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>, f: &[T; W]) -> V<T, P>;
-    /// `Y_{l, n−l}` at each lane's direction, `n < W`.
-    fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; W];
-}
-
-/// Band `L` by the recurrence of `crate::recurrence` (`NL = (L+1)²`, its table), for the
-/// stored bands without generated code.
-///
-/// Only band `L` is formed: each column `m` runs `Q̄_l^m = a_lm z Q̄_{l−1}^m − b_lm Q̄_{l−2}^m`
-/// down to `l = L` and only `Q̄_L^m` is multiplied by `(C_m, S_m)`, instead of forming (and
-/// dropping) every band `≤ L` at every direction; the operations on the kept values are those
-/// of `basis_lanes` in the same order, so the values are bit-identical to it.
-pub(crate) struct Recur<const L: usize, const NL: usize>;
-
-impl<const L: usize, const NL: usize, const W: usize> Poly<W> for Recur<L, NL> {
+    /// `Σ_n f_n Y_{l, n−l}` at each lane's direction. Generated with `f` folded into the
+    /// evaluation for the bands `≤ tables::FOLD_MAX_L`, where that beats [`Poly::values`] and
+    /// a dot product (see [`Direct`], the only caller); by default that dot product.
     #[inline(always)]
     fn dot<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>, f: &[T; W]) -> V<T, P> {
         let mut acc = V::splat(T::ZERO);
-        for (&a, v) in f.iter().zip(<Self as Poly<W>>::values(x, y, z)) {
+        for (&a, v) in f.iter().zip(Self::values(x, y, z)) {
             acc = acc + V::splat(a) * v;
         }
         acc
     }
+    /// `Y_{l, n−l}` at each lane's direction, `n < W`.
+    fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; W];
+}
 
+/// Band `L` by the recurrence (`NL = (L+1)²`, its table), for the stored bands without
+/// generated code: `bands_from_lanes` forms band `L` only, not every band `≤ L`.
+pub(crate) struct Recur<const L: usize, const NL: usize>;
+
+impl<const L: usize, const NL: usize, const W: usize> Poly<W> for Recur<L, NL> {
     #[inline(always)]
     fn values<T: Real, const P: usize>(x: V<T, P>, y: V<T, P>, z: V<T, P>) -> [V<T, P>; W] {
-        let ta = T::pick(const { &Table::<NL>::A_F32 }, const { &Table::<NL>::A_F64 });
-        let tb = T::pick(const { &Table::<NL>::B_F32 }, const { &Table::<NL>::B_F64 });
         let mut out = [V::splat(T::ZERO); W];
-        let (mut c, mut s) = (V::splat(T::ONE), V::splat(T::ZERO));
-        let mut qmm = T::ONE;
-        for m in 0..=L {
-            let Some(&d) = ta.get(index(m, m as isize)) else {
-                break;
-            };
-            qmm *= d;
-            if m > 0 {
-                (c, s) = (x * c - y * s, x * s + y * c);
+        bands_from_lanes::<T, NL, P>(L, x.0, y.0, z.0, |i, v| {
+            if let Some(o) = i.checked_sub(L * L).and_then(|n| out.get_mut(n)) {
+                *o = V(v);
             }
-            let (mut q2, mut q1) = (V::splat(T::ZERO), V::splat(qmm));
-            for l in m + 1..=L {
-                let i = index(l, m as isize);
-                let (Some(&a), Some(&b)) = (ta.get(i), tb.get(i)) else {
-                    break;
-                };
-                let q = V::splat(a) * z * q1 - V::splat(b) * q2;
-                (q2, q1) = (q1, q);
-            }
-            // `out[L ± m]` is `Y_{L, ±m}`; both indices are below `W = 2L+1` for `m ≤ L`.
-            if m == 0 {
-                if let Some(o) = out.get_mut(L) {
-                    *o = q1;
-                }
-            } else {
-                if let Some(o) = out.get_mut(L + m) {
-                    *o = q1 * c;
-                }
-                if let Some(o) = out.get_mut(L - m) {
-                    *o = q1 * s;
-                }
-            }
-        }
+        });
         out
     }
 }
@@ -288,7 +251,7 @@ impl<T: Real, const N: usize, const C: usize> Band<T> for Direct<'_, T, N, C> {
         // 40 % cheaper in band 4 and 50 % in band 5; for one vector folding saves only 1–7 %
         // from band 4 on. The choice depends on the band alone, so every channel of
         // `rotate_channels` is bit-identical to `rotate` of that channel.
-        let cols = (L >= 4).then(|| {
+        let cols = (L > tables::FOLD_MAX_L).then(|| {
             at_points::<T, W, P, W>(
                 self.r,
                 dirs,
