@@ -103,6 +103,15 @@ pub trait Real:
     fn pick<'a, const K: usize>(f32s: &'a [f32; K], f64s: &'a [f64; K]) -> &'a [Self; K];
 }
 
+/// Whether every value is finite, by one comparison: `v − v` is `+0` for a finite `v` and NaN
+/// for ±inf or NaN, and NaN survives the sum. Cheaper than a bit test per value where each test
+/// costs a branch (a Cortex-M4F spends about 14 bytes of code per `is_finite`).
+#[inline(always)]
+#[allow(clippy::eq_op)] // `v − v` is the point: zero, or NaN for a non-finite `v`.
+pub(crate) fn all_finite<T: Real>(values: impl IntoIterator<Item = T>) -> bool {
+    values.into_iter().fold(T::ZERO, |s, v| s + (v - v)) == T::ZERO
+}
+
 macro_rules! choose {
     (first, $a:ident, $b:ident) => {
         $a
@@ -265,6 +274,34 @@ mod tests {
         for k in -1022..=1023 {
             assert_eq!(<f64 as Real>::pow2(k), 2f64.powi(k), "{k}");
         }
+    }
+
+    #[test]
+    fn all_finite_is_the_conjunction_of_is_finite() {
+        let specials = [
+            0.0f32,
+            -0.0,
+            1.0,
+            f32::MAX,
+            -f32::MAX,
+            1e-45,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+        ];
+        for &a in &specials {
+            for &b in &specials {
+                let v = [a, 0.5, b];
+                assert_eq!(
+                    super::all_finite(v),
+                    v.iter().all(|x| x.is_finite()),
+                    "{a} {b}"
+                );
+                let w = v.map(f64::from);
+                assert_eq!(super::all_finite(w), w.iter().all(|x| x.is_finite()));
+            }
+        }
+        assert!(super::all_finite::<f32>([]));
     }
 
     #[test]

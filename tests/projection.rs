@@ -548,3 +548,33 @@ fn least_squares_in_f32_recovers_a_band_2_function() {
         max_diff(&a.cast(), &f32s.cast())
     );
 }
+
+/// The compile-time modes are the runtime modes with the choice made by the type: bit-identical
+/// sums over 1 000 samples (several compensated blocks of 256), three channels.
+#[test]
+fn compile_time_summation_modes_match_the_runtime_ones() {
+    use shkernel::project::{CompensatedSum, PlainSum};
+    const N: usize = 16;
+    fn run<S: shkernel::project::SumMode>(mode: S) -> ([Sh<f32, N>; 3], f32, Summation) {
+        let mut acc = Accumulator::<f32, N, 3, S>::new(mode);
+        for (k, (d, w)) in Fibonacci::<f32, Libm>::new(1000).enumerate() {
+            let v = k as f32 * 0.01;
+            acc.add(d, [1.0, v, -v * v], w).unwrap();
+        }
+        (acc.finish(), acc.weight_sum(), acc.summation())
+    }
+    let bits = |r: &([Sh<f32, N>; 3], f32, Summation)| {
+        let c: Vec<u32> =
+            r.0.iter()
+                .flat_map(|s| s.as_array().map(f32::to_bits))
+                .collect();
+        (c, r.1.to_bits(), r.2)
+    };
+    assert_eq!(bits(&run(PlainSum)), bits(&run(Summation::Plain)));
+    assert_eq!(
+        bits(&run(CompensatedSum)),
+        bits(&run(Summation::Compensated))
+    );
+    assert_eq!(run(PlainSum).2, Summation::Plain);
+    assert_ne!(bits(&run(PlainSum)).0, bits(&run(CompensatedSum)).0);
+}

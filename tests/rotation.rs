@@ -459,3 +459,37 @@ fn ivanic_orthogonality_up_to_64() {
         .join()
         .unwrap();
 }
+
+/// `is_identity` is exact equality with `I` (±0 alike), NaN is never the identity, and only the
+/// exact identity short-cuts (a turn of 1e-30 rad is rotated, not returned unchanged).
+#[test]
+fn identity_test_is_exact_equality() {
+    let i = [[1.0f32, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    assert!(Rotation::from_matrix(i).unwrap().is_identity());
+    assert!(Rotation::<f32>::from_quaternion(-1.0, 0.0, -0.0, 0.0)
+        .unwrap()
+        .is_identity());
+    // Off the diagonal a subnormal or a tiny entry, on it the float just below 1, and NaN.
+    let below_one = f32::from_bits(1.0f32.to_bits() - 1);
+    for (r, c) in [(0, 1), (2, 2), (1, 0), (1, 1)] {
+        let moved = if r == c {
+            vec![below_one, f32::NAN]
+        } else {
+            vec![f32::MIN_POSITIVE * 1e-6, 1e-30, f32::NAN]
+        };
+        for v in moved {
+            let mut m = i;
+            m[r][c] = v;
+            assert!(
+                !Rotation::from_matrix_unchecked(m).is_identity(),
+                "{r} {c} {v}"
+            );
+        }
+    }
+    let tiny = Rotation::<f64>::from_quaternion(1.0, 0.0, 0.0, 5e-31).unwrap();
+    assert!(!tiny.is_identity());
+    let f = Sh::<f64, 9>::from_array(core::array::from_fn(|k| k as f64 - 4.0));
+    // Y_2,±2 pick up the angle 1e-30 as 2·(±2)·1e-30·f: representable, so the output moves.
+    assert_ne!(tiny.rotate(&f), f);
+    assert_eq!(Rotation::<f64>::IDENTITY.rotate(&f), f);
+}

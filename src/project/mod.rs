@@ -44,7 +44,7 @@ mod fit;
 mod quadrature;
 mod samples;
 
-pub use accumulator::{Accumulator, Sample, Summation};
+pub use accumulator::{Accumulator, CompensatedSum, PlainSum, Sample, SumMode, Summation};
 pub use cubemap::{texel_direction, texel_solid_angle, CubeLayout, CubeMap, Face};
 pub use equirect::{equirect_row_solid_angle, EquirectMap};
 pub use fit::LeastSquares;

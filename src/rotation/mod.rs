@@ -193,7 +193,7 @@ impl<T: Real> Rotation<T> {
     /// of `RᵀR − I` exceeds [`Rotation::tolerance`] in magnitude, [`Error::NotProperRotation`]
     /// if `det R < 0` (a reflection).
     pub fn from_matrix(m: [[T; 3]; 3]) -> Result<Self, Error> {
-        if !m.iter().flatten().all(|v| v.is_finite()) {
+        if !crate::real::all_finite(m.iter().flatten().copied()) {
             return Err(Error::NonFinite);
         }
         let tol = Self::tolerance();
@@ -232,7 +232,7 @@ impl<T: Real> Rotation<T> {
     /// [`Error::NonFinite`] for a NaN or infinite component, [`Error::NotUnitQuaternion`] if
     /// `||q|² − 1|` exceeds [`Rotation::tolerance`].
     pub fn from_quaternion(w: T, x: T, y: T, z: T) -> Result<Self, Error> {
-        if !(w.is_finite() && x.is_finite() && y.is_finite() && z.is_finite()) {
+        if !crate::real::all_finite([w, x, y, z]) {
             return Err(Error::NonFinite);
         }
         let n2 = w * w + x * x + y * y + z * z;
@@ -326,9 +326,17 @@ impl<T: Real> Rotation<T> {
 
     /// Exactly the identity matrix: rotations by it return their input unchanged (bit for
     /// bit), which the floating-point solve or recurrence would only reproduce to rounding.
+    ///
+    /// Tested as `Σ|R_ij − δ_ij| = 0`: a sum of magnitudes is zero only if every term is
+    /// (and NaN if any entry is), so this is exactly `R == I` entry by entry, without nine
+    /// compares and branches (about 60 bytes less Cortex-M4F code per rotation).
     #[inline(always)]
     pub fn is_identity(&self) -> bool {
-        self.m == Self::IDENTITY.m
+        let [[a, b, c], [d, e, f], [g, h, i]] = self.m;
+        let one = T::ONE;
+        let diagonal = (a - one).abs() + (e - one).abs() + (i - one).abs();
+        let off = b.abs() + c.abs() + d.abs() + f.abs() + g.abs() + h.abs();
+        diagonal + off == T::ZERO
     }
 
     /// Band 1, `D_1[a][b] = R[π(a)][π(b)]`, `π = (1, 2, 0)`, row-major.
@@ -408,11 +416,10 @@ impl<T: Real> Rotation<T> {
         f: &[Sh<T, N>; C],
         sampled: bool,
     ) -> [Sh<T, N>; C] {
-        if self.is_identity() {
-            return *f;
-        }
         let lmax = Sh::<T, N>::L;
-        let mut g = [Sh::<T, N>::zero(); C];
+        // Every band of `g` is written below; starting from `f` (band 0 is a copy) instead of
+        // zeros saves a memset.
+        let mut g = *f;
         self.low_bands(f, &mut g);
         let mut from = 2;
         if sampled {
@@ -428,6 +435,9 @@ impl<T: Real> Rotation<T> {
         }
         if lmax >= from {
             self.ivanic_bands(f, &mut g, from);
+        }
+        if self.is_identity() {
+            return *f;
         }
         g
     }

@@ -1,17 +1,15 @@
 #!/usr/bin/env bash
 # Code size of the kernel per configuration: `.text + .rodata` of each probe minus the baseline
 # probe's, on a Cortex-M4F (thumbv7em-none-eabihf; `sizes.sh thumbv6m-none-eabi` for the M0).
-# Prints a Markdown table and, on the M4F (the core the budget is stated for), reports the L = 2
-# micromath figure of the largest operation set against its goal (2 KiB, not yet met: the
-# checked quaternion, the exact-identity test and band 2's point loop and tables are ~1 KiB)
-# and FAILS if it exceeds the regression ceiling (2600 B, the measured 2428 B plus ~7 %), so
-# growth is caught while the goal stays visible.
+# Prints a Markdown table and, on the M4F (the core the budget is stated for), checks the L = 2
+# micromath figure of the largest operation set (evaluate + compensated projection + rotation by
+# a checked quaternion) against its budget, the issue's 2 KiB goal, and FAILS above it.
 # Run from anywhere; it cds here for .cargo/config.toml.
 set -euo pipefail
 cd "$(dirname "$0")"
 target=${1:-thumbv7em-none-eabihf}
 goal=2048
-budget=2600
+budget=2048
 probes=(eval eval_project eval_project_rotate)
 bins=(baseline "${probes[@]}")
 bin_args=()
@@ -37,8 +35,8 @@ for math in micromath libm; do
       row+=" $s |"
       if [ "$target" = thumbv7em-none-eabihf ] && [ "$math" = micromath ] && [ "$l" = 2 ] &&
         [ "$p" = "${probes[-1]}" ]; then
-        goal_note="$p at L=2 with micromath: $s B (goal $goal B: $([ "$s" -le "$goal" ] && echo met || echo MISSED))"
-        [ "$s" -gt "$budget" ] && verdict="FAIL: $p at L=2 with micromath is $s B, ceiling $budget B"
+        goal_note="$p at L=2 with micromath: $s B (budget $goal B: $([ "$s" -le "$goal" ] && echo met || echo MISSED))"
+        [ "$s" -gt "$budget" ] && verdict="FAIL: $p at L=2 with micromath is $s B, budget $budget B"
       fi
     done
     echo "$row"

@@ -4,7 +4,8 @@
 
 use core::hint::black_box;
 
-use shkernel::{Accumulator, Direction, Rotation, Sh, Summation};
+use shkernel::project::CompensatedSum;
+use shkernel::{Accumulator, Direction, Rotation, Sh};
 
 /// The band limit under test, from the `PROBE_L` environment variable at build time (default 2).
 pub const L: usize = match option_env!("PROBE_L") {
@@ -56,15 +57,16 @@ pub mod ops {
         output(sh.eval(d));
     }
 
-    /// A checked, compensated accumulator.
+    /// A compensated accumulator, the mode fixed at compile time ([`CompensatedSum`]): with the
+    /// run-time `Summation` both modes' code is linked (+172 B at L = 2, M4F, micromath).
     #[inline(always)]
-    pub fn accumulator() -> Accumulator<f32, N, 1> {
-        Accumulator::new(Summation::Compensated)
+    pub fn accumulator() -> Accumulator<f32, N, 1, CompensatedSum> {
+        Accumulator::new(CompensatedSum)
     }
 
     /// Add one checked sample at `d`.
     #[inline(always)]
-    pub fn project(acc: &mut Accumulator<f32, N, 1>, d: Direction<f32>) {
+    pub fn project(acc: &mut Accumulator<f32, N, 1, CompensatedSum>, d: Direction<f32>) {
         let [v, w] = input([1.0f32, 0.01]);
         output(acc.add(d, [v], w));
     }
