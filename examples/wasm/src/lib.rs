@@ -8,7 +8,8 @@
 
 use core::sync::atomic::{AtomicU32, Ordering::Relaxed};
 
-use shkernel::{coeff_count, Accumulator, Direction, Error, Rotation, Sh, Summation};
+use shkernel::project::CompensatedSum;
+use shkernel::{coeff_count, Accumulator, Direction, Error, Rotation, Sh};
 
 /// Coefficients per function (band limit 2).
 pub const N: usize = coeff_count(2);
@@ -106,7 +107,8 @@ pub extern "C" fn sh_evaluate(coeffs: u32, x: f32, y: f32, z: f32) -> f32 {
 pub extern "C" fn sh_project(samples: u32, count: u32, out: u32) -> i32 {
     let project = || {
         let s = range(samples, 5 * count as usize)?;
-        let mut acc = Accumulator::<f32, N, 1>::new(Summation::Compensated);
+        // The mode as a type: only the compensated path is linked.
+        let mut acc = Accumulator::<f32, N, 1, CompensatedSum>::new(CompensatedSum);
         for k in 0..count as usize {
             let v = |j: usize| get(s + 5 * k + j);
             acc.add(Direction::new(v(0), v(1), v(2))?, [v(3)], v(4))?;
