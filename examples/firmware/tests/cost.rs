@@ -99,6 +99,7 @@ const OPS: &[Op] = &[
     ("project L=2 f32, one sample (compensated)", project::<L2, 2, true>, Some(project::<L2, 1, true>), None, None),
     ("project L=2 f32, one sample (plain)", project::<L2, 2, false>, Some(project::<L2, 1, false>), Some(120.0), None),
     ("project L=4 f32, one sample (compensated)", project::<L4, 2, true>, Some(project::<L4, 1, true>), None, None),
+    ("project L=4 f32, one sample (plain)", project::<L4, 2, false>, Some(project::<L4, 1, false>), None, None),
     ("project L=2 f32, accumulator + 2 samples", project::<L2, 2, true>, None, None, Some(512)),
     ("rotate L=2 f32, one vector", rotate::<L2>, None, Some(600.0), Some(512)),
     ("rotate L=4 f32, one vector", rotate::<L4>, None, None, None),
