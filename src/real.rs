@@ -191,8 +191,7 @@ macro_rules! impl_real {
                     } else {
                         e
                     };
-                    let bits = ((step + $bias) as $bits) << ($mant - 1);
-                    v *= $t::from_bits(bits);
+                    v *= Self::pow2(step);
                     e -= step;
                 }
                 v
