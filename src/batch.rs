@@ -8,10 +8,18 @@
 //! [`basis_batch`] instead runs each step on all `K` directions at once, coefficient by
 //! coefficient (`out` is coefficient-major, so every step reads and writes whole contiguous
 //! rows of `K`, the floor's access pattern; blocks of 8 directions, which write `N` rows `K`
-//! values apart, measured 1.5–4× slower at `K = 256`): for `L ≤ 8` the recurrence band by band on
-//! `Y_lm` itself (within the same per-band bound as the unrolled single-direction code, not
-//! bit-identical to it), above `L = 8` the column-by-column recurrence, bit-identical per
-//! direction to [`Sh::basis`] there (as [`eval_batch`] is).
+//! values apart, measured 1.5–4× slower at `K = 256`; chunks of 16–128 directions, each run
+//! over all `N` rows, measured 1.2–3× slower at `L = 12, 16`): the recurrence on `Y_lm` itself
+//! at every `L` (`recurrence::basis_rows_all`), within the same per-band bound as
+//! [`Sh::basis`] but not bit-identical to it (the single-direction code runs generated
+//! polynomials for `L ≤ 8` and the recurrence on `Q̄_l^m` above; the column-by-column
+//! recurrence on `Q̄_l^m`, bit-identical to it, measured 1.6–1.8× slower here at `L = 12, 16`,
+//! which is why the batch does not use it).
+//!
+//! Within a subnormal distance of a pole (`x`, `y` subnormal) the `m ≠ 0` values are
+//! themselves subnormal, and [`basis_batch`] forms them from subnormal values, each step
+//! rounding to the subnormal grid: their absolute error can reach a few hundred smallest
+//! subnormals (tested ≤ 1000; `Sh::basis` keeps half of one there).
 //!
 //! Like [`Direction::new_unchecked`](crate::Direction::new_unchecked), the inputs are taken as
 //! the components of unit vectors without a check; a non-unit `v` gives the polynomials'
@@ -19,13 +27,8 @@
 //!
 //! [`basis_into`]: crate::basis_into
 
-use crate::recurrence::{basis_cols_all, basis_lanes, basis_rows_all};
+use crate::recurrence::{basis_lanes, basis_rows_all};
 use crate::{Error, Real, Sh};
-
-/// The largest `N` that [`basis_batch`] evaluates band by band on `Y_lm` itself
-/// ([`basis_rows_all`]): `L = 8`. Above it, the column-by-column recurrence
-/// ([`basis_cols_all`]) keeps the batch bit-identical to [`Sh::basis`].
-const ROWS_MAX_N: usize = 81;
 
 /// Directions per step: a 32-byte block (8 `f32` or 4 `f64`).
 const BLOCK_BYTES: usize = 32;
@@ -121,11 +124,7 @@ pub fn basis_batch<T: Real, const N: usize>(
     if Some(out.len()) != N.checked_mul(k) {
         return Err(Error::SizeMismatch);
     }
-    if N <= ROWS_MAX_N {
-        basis_rows_all::<T, N>(x, y, z, out);
-    } else {
-        basis_cols_all::<T, N>(x, y, z, out);
-    }
+    basis_rows_all::<T, N>(x, y, z, out);
     Ok(())
 }
 

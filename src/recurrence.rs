@@ -246,7 +246,12 @@ const fn column3<const N: usize>(t: &[[f64; 3]; N], c: usize) -> [f64; N] {
 /// the column-by-column loop (≈ 125 ns against ≈ 200–230 ns), `L = 12` ≈ 80 ns against ≈ 120 ns.
 /// Wider blocks (8 `f32` columns) lose: their first rows, stored lane by lane, become most of
 /// the work at these `L`; four blocks side by side spill; unrolling every row with constant
-/// indices lets the optimiser fold the table into a shuffle-bound sequence (slower).
+/// indices lets the optimiser fold the table into a shuffle-bound sequence (slower). Also
+/// slower (≈ 1.25×, `L = 12, 16`): band-major order (every block one row per band, so all
+/// chains advance together; the blocks' rows then live in arrays in memory and the loop over
+/// blocks is not unrolled — the same ≈ 2 750 instructions at `L = 16` plus store-forwarding
+/// latency on every chain), and forming the next pair's `(C_m, S_m)` before the current pair's
+/// rows (it spills).
 ///
 /// Panic-free by construction: every table read and output write goes through `get` /
 /// `get_mut` / `first_chunk` (the optimiser cannot prove the quadratic indices `l(l+1) ± m`
@@ -399,60 +404,35 @@ fn basis_blocked<T: Real, const N: usize, const K: usize>(x: T, y: T, z: T, out:
     }
 }
 
-/// The factors of [`Table`] mirrored onto the whole row, indexed like the coefficients: at
-/// `index(l, ±m)` the factor of `(l, m)`, so row `l` of the table lines up with row `l` of the
-/// output (used by [`basis_rows_all`]).
-pub(crate) struct Mirrored<const N: usize>;
-
-impl<const N: usize> Mirrored<N> {
-    pub(crate) const A_F64: [f64; N] = mirror::<N>(&Table::<N>::A_F64);
-    pub(crate) const B_F64: [f64; N] = mirror::<N>(&Table::<N>::B_F64);
-    pub(crate) const A_F32: [f32; N] = narrow::<N>(&Self::A_F64);
-    pub(crate) const B_F32: [f32; N] = narrow::<N>(&Self::B_F64);
-}
-
-const fn mirror<const N: usize>(t: &[f64; N]) -> [f64; N] {
-    let mut o = [0.0; N];
-    let lmax = N.isqrt() - 1;
-    let mut l = 0;
-    while l <= lmax {
-        let mut m = 0;
-        while m <= l {
-            o[index(l, m as isize)] = t[index(l, m as isize)];
-            o[index(l, -(m as isize))] = t[index(l, m as isize)];
-            m += 1;
-        }
-        l += 1;
-    }
-    o
-}
-
 /// `√(3/4π)`, correctly rounded: `Y_1^{−1, 0, 1} = √(3/4π)·(y, z, x)`.
 const Y1: f64 = 0.488_602_511_902_919_9;
 
-/// The recurrence above run on whole bands of `Y` itself, for `K` directions at once, into
-/// `out = N` rows of `K` (`out[i·K + j] = Y_i(d_j)`). Since `(C_m, S_m)` does not depend on `l`,
+/// The recurrence above run on `Y_lm` itself, for `K` directions at once, into `out = N` rows
+/// of `K` (`out[i·K + j] = Y_i(d_j)`). Since `(C_m, S_m)` does not depend on `l`,
 ///
 /// * `Y_l^{±m} = a_lm z Y_{l−1}^{±m} − b_lm Y_{l−2}^{±m}` for `|m| ≤ l − 2`,
 /// * `Y_l^{±(l−1)} = √(2l+1) z Y_{l−1}^{±(l−1)}`,
 /// * `(Y_l^l, Y_l^{−l}) = (d_l x·Y_{l−1}^{l−1} − d_l y·Y_{l−1}^{−(l−1)},
 ///   d_l x·Y_{l−1}^{−(l−1)} + d_l y·Y_{l−1}^{l−1})`,
 ///
-/// so every coefficient's row is one elementwise pass over all directions reading two earlier
-/// rows of `out`: contiguous loads and stores, the floor's access pattern, vectorised across
+/// so every coefficient's row is one elementwise pass over all directions reading earlier rows
+/// of `out`: contiguous loads and stores, the floor's access pattern, vectorised across
 /// directions with no bounds checks in the loop, and no `(C_m, S_m)` or `Q̄` state. Values at
 /// the poles are exact zeros for `m ≠ 0` (`x = y = 0` zeroes the diagonals, and the zeros
 /// propagate). Does nothing on a size mismatch.
+///
+/// The rows run column by column (`m = 0`, then `±1`, `±2`, … from the diagonal down), the
+/// `+m` and `−m` rows of one `l` in the same pass. Why this order: the rows a pass reads were
+/// written one or two passes before, so they are still in L1 at any `L` (band by band, the
+/// rows of band `l − 2` are `2·(2l−1)` rows back: 60 KiB at `L = 16`, `K = 256`, out of L1),
+/// and the pass computes `a_lm·z` once for both signs. An interior pair then costs 5 multiplies
+/// and 2 subtractions for 2 outputs — on baseline x86-64 (no FMA, two multiply pipes) the
+/// multiplies are the bound. Each value is formed by exactly the operations listed above, in
+/// that order, whatever the order of the rows, so the results do not depend on it.
 #[inline(always)]
 pub(crate) fn basis_rows_all<T: Real, const N: usize>(x: &[T], y: &[T], z: &[T], out: &mut [T]) {
-    let ta = T::pick(
-        const { &Mirrored::<N>::A_F32 },
-        const { &Mirrored::<N>::A_F64 },
-    );
-    let tb = T::pick(
-        const { &Mirrored::<N>::B_F32 },
-        const { &Mirrored::<N>::B_F64 },
-    );
+    let ta = T::pick(const { &Table::<N>::A_F32 }, const { &Table::<N>::A_F64 });
+    let tb = T::pick(const { &Table::<N>::B_F32 }, const { &Table::<N>::B_F64 });
     let lmax = N.isqrt() - 1;
     let k = x.len();
     if y.len() != k || z.len() != k || N.checked_mul(k) != Some(out.len()) || k == 0 {
@@ -470,52 +450,87 @@ pub(crate) fn basis_rows_all<T: Real, const N: usize>(x: &[T], y: &[T], z: &[T],
             }
         }
     }
-    let mut l = 2;
-    while l <= lmax {
-        let (r0, r1, r2) = (l * l, (l - 1) * (l - 1), (l - 2) * (l - 2));
-        let Some((done, rest)) = out.split_at_mut_checked(r0 * k) else {
-            break;
+    for l in 2..=lmax {
+        let i = index(l, 0);
+        let (Some(&a), Some(&b)) = (ta.get(i), tb.get(i)) else {
+            return;
         };
-        let row = |i: usize| done.get(i * k..i * k + k).unwrap_or(&[]);
-        let (Some(a), Some(b)) = (ta.get(r0..r0 + 2 * l + 1), tb.get(r0..r0 + 2 * l + 1)) else {
-            break;
+        let Some((lo, o)) = split_row(out, k, i) else {
+            return;
         };
-        let (s, c) = (row(r1), row(r1 + 2 * l - 2));
-        for (slot, ((o, &a), &b)) in rest.chunks_exact_mut(k).zip(a).zip(b).enumerate() {
-            // The slot's factor of [`Mirrored`]: `d_l` at `m = ±l` (slots 0 and 2l), `√(2l+1)`
-            // at `m = ±(l−1)` (slots 1 and 2l−1), `a_lm` (with `b_lm`) inside.
-            let (d, e) = (a, a);
-            match slot {
-                0 => {
-                    for ((((o, &x), &y), &c), &s) in o.iter_mut().zip(x).zip(y).zip(c).zip(s) {
-                        *o = (d * x) * s + (d * y) * c;
-                    }
-                }
-                1 => {
-                    for ((o, &z), &s) in o.iter_mut().zip(z).zip(s) {
-                        *o = e * z * s;
-                    }
-                }
-                _ if slot == 2 * l - 1 => {
-                    for ((o, &z), &c) in o.iter_mut().zip(z).zip(c) {
-                        *o = e * z * c;
-                    }
-                }
-                _ if slot == 2 * l => {
-                    for ((((o, &x), &y), &c), &s) in o.iter_mut().zip(x).zip(y).zip(c).zip(s) {
-                        *o = (d * x) * c - (d * y) * s;
-                    }
-                    break;
-                }
-                _ => {
-                    let (p1, p2) = (row(r1 + slot - 1), row(r2 + slot - 2));
-                    for (((o, &z), &p1), &p2) in o.iter_mut().zip(z).zip(p1).zip(p2) {
-                        *o = a * z * p1 - b * p2;
-                    }
-                }
+        let (p1, p2) = (
+            row_of(lo, k, index(l - 1, 0)),
+            row_of(lo, k, index(l - 2, 0)),
+        );
+        for (((o, &z), &p1), &p2) in o.iter_mut().zip(z).zip(p1).zip(p2) {
+            *o = a * z * p1 - b * p2;
+        }
+    }
+    // Column `±m`, `m ≥ 1`: the table holds `d_m` at `(m, m)`, `√(2m+3)` at `(m+1, m)`,
+    // `a_lm`, `b_lm` below (column 1's first two rows are band 1 and `Y_2^{±1}`).
+    for m in 1..=lmax {
+        let mi = m as isize;
+        if m >= 2 {
+            let Some(&d) = ta.get(index(m, mi)) else {
+                return;
+            };
+            let Some((lo, on, op)) = split_pair(out, k, m, m) else {
+                return;
+            };
+            let (s, c) = (
+                row_of(lo, k, index(m - 1, 1 - mi)),
+                row_of(lo, k, index(m - 1, mi - 1)),
+            );
+            for (((((on, op), &x), &y), &c), &s) in
+                on.iter_mut().zip(op.iter_mut()).zip(x).zip(y).zip(c).zip(s)
+            {
+                *on = (d * x) * s + (d * y) * c;
+                *op = (d * x) * c - (d * y) * s;
             }
         }
-        l += 1;
+        if m == lmax {
+            break;
+        }
+        let Some(&e) = ta.get(index(m + 1, mi)) else {
+            return;
+        };
+        let Some((lo, on, op)) = split_pair(out, k, m + 1, m) else {
+            return;
+        };
+        let (s, c) = (row_of(lo, k, index(m, -mi)), row_of(lo, k, index(m, mi)));
+        for ((((on, op), &z), &c), &s) in on.iter_mut().zip(op.iter_mut()).zip(z).zip(c).zip(s) {
+            *on = e * z * s;
+            *op = e * z * c;
+        }
+        for l in m + 2..=lmax {
+            let i = index(l, mi);
+            let (Some(&a), Some(&b)) = (ta.get(i), tb.get(i)) else {
+                return;
+            };
+            let Some((lo, on, op)) = split_pair(out, k, l, m) else {
+                return;
+            };
+            let (n1, p1) = (
+                row_of(lo, k, index(l - 1, -mi)),
+                row_of(lo, k, index(l - 1, mi)),
+            );
+            let (n2, p2) = (
+                row_of(lo, k, index(l - 2, -mi)),
+                row_of(lo, k, index(l - 2, mi)),
+            );
+            for ((((((on, op), &z), &n1), &p1), &n2), &p2) in on
+                .iter_mut()
+                .zip(op.iter_mut())
+                .zip(z)
+                .zip(n1)
+                .zip(p1)
+                .zip(n2)
+                .zip(p2)
+            {
+                *on = a * z * n1 - b * n2;
+                *op = a * z * p1 - b * p2;
+            }
+        }
     }
 }
 
@@ -525,277 +540,23 @@ fn split_row<T>(out: &mut [T], k: usize, i: usize) -> Option<(&mut [T], &mut [T]
     Some((lo, hi.get_mut(..k)?))
 }
 
+/// Rows `index(l, −m)` and `index(l, m)`, `m ≥ 1` (`k` values each) of `out` for writing,
+/// with read access to every row before the first.
+#[allow(clippy::type_complexity)]
+fn split_pair<T>(
+    out: &mut [T],
+    k: usize,
+    l: usize,
+    m: usize,
+) -> Option<(&[T], &mut [T], &mut [T])> {
+    let (lo, hi) = out.split_at_mut_checked(index(l, -(m as isize)) * k)?;
+    let (a, b) = hi.split_at_mut_checked(2 * m * k)?;
+    Some((lo, a.get_mut(..k)?, b.get_mut(..k)?))
+}
+
 /// Row `i` of `lo` (`k` values), or an empty slice (never taken: every caller's row exists).
 fn row_of<T>(lo: &[T], k: usize, i: usize) -> &[T] {
     lo.get(i * k..i * k + k).unwrap_or(&[])
-}
-
-/// [`basis_lanes`] for all `K` directions at once, coefficient by coefficient, bit-identical
-/// to it per direction (the same operations in the same order on every value): `out` holds
-/// `N` rows of `K` (`out[i·K + j] = Y_i(d_j)`), and each step is one elementwise pass over
-/// all directions — contiguous loads and stores, the floor's access pattern, vectorised
-/// across directions with no bounds checks in the loop (blocks of 8 directions, writing `N`
-/// rows `K` values apart, measured 1.7× slower at `L = 16`, `K = 256`).
-///
-/// Column `m ≥ 1` keeps `Q̄_l^m` in row `index(l, m)` until rows `l + 1`, `l + 2` are done,
-/// then turns it into `Q̄_l^m·C_m` there and `Q̄_l^m·S_m` in row `index(l, −m)`; `C_m` and
-/// `S_m` wait in rows `index(L, −m)` and `index(L − 1, −m)`, the column's last two `−m`
-/// rows, which are written last, together with the column's last two `+m` rows. Needs
-/// `L ≥ 2` (the caller's `L ≥ 9`); does nothing on a size mismatch.
-#[inline(always)]
-pub(crate) fn basis_cols_all<T: Real, const N: usize>(x: &[T], y: &[T], z: &[T], out: &mut [T]) {
-    let ta = T::pick(const { &Table::<N>::A_F32 }, const { &Table::<N>::A_F64 });
-    let tb = T::pick(const { &Table::<N>::B_F32 }, const { &Table::<N>::B_F64 });
-    let lmax = N.isqrt() - 1;
-    let k = x.len();
-    if y.len() != k || z.len() != k || N.checked_mul(k) != Some(out.len()) || k == 0 || lmax < 2 {
-        return;
-    }
-    let id = |l: usize, m: usize, neg: bool| {
-        if neg {
-            index(l, -(m as isize))
-        } else {
-            index(l, m as isize)
-        }
-    };
-    let mut qmm = T::ONE;
-    for m in 0..lmax {
-        let (Some(&d), Some(&e)) = (ta.get(id(m, m, false)), ta.get(id(m + 1, m, false))) else {
-            return;
-        };
-        qmm *= d;
-        // The column's first two rows, then the recurrence; for `m ≥ 1` each row two below the
-        // one just computed is final and turns into its `±m` outputs.
-        if let Some((_, o)) = split_row(out, k, id(m, m, false)) {
-            o.fill(qmm);
-        }
-        if let Some((lo, o)) = split_row(out, k, id(m + 1, m, false)) {
-            let p1 = row_of(lo, k, id(m, m, false));
-            let b = tb.get(id(m + 1, m, false)).copied().unwrap_or(T::ZERO);
-            for ((o, &z), &p1) in o.iter_mut().zip(z).zip(p1) {
-                *o = e * z * p1 - b * T::ZERO;
-            }
-        }
-        for l in m + 2..=lmax {
-            let (Some(&a), Some(&b)) = (ta.get(id(l, m, false)), tb.get(id(l, m, false))) else {
-                return;
-            };
-            if m > 0 && l + 2 <= lmax {
-                fused(out, k, lmax, l, m, (a, b), z);
-                continue;
-            }
-            if let Some((lo, o)) = split_row(out, k, id(l, m, false)) {
-                let (p1, p2) = (
-                    row_of(lo, k, id(l - 1, m, false)),
-                    row_of(lo, k, id(l - 2, m, false)),
-                );
-                for (((o, &z), &p1), &p2) in o.iter_mut().zip(z).zip(p1).zip(p2) {
-                    *o = a * z * p1 - b * p2;
-                }
-            }
-            if m > 0 {
-                convert(out, k, lmax, l - 2, m);
-            }
-        }
-        if m == 0 {
-            // `C_1 + i S_1 = (x + iy)(1 + 0i)`, as the chain forms it, into column 1's rows.
-            if let Some((lo, cr)) = split_row(out, k, id(lmax, 1, true)) {
-                if let Some(sr) =
-                    lo.get_mut(id(lmax - 1, 1, true) * k..id(lmax - 1, 1, true) * k + k)
-                {
-                    for ((sr, &x), &y) in sr.iter_mut().zip(x).zip(y) {
-                        *sr = x * T::ZERO + y * T::ONE;
-                    }
-                }
-                for ((cr, &x), &y) in cr.iter_mut().zip(x).zip(y) {
-                    *cr = x * T::ONE - y * T::ZERO;
-                }
-            }
-            continue;
-        }
-        // Next `(C, S)` (or, after column `L − 1`, column `L` itself), then this column's
-        // last two rows.
-        next_column(out, k, lmax, m, x, y, ta, qmm);
-        last_rows(out, k, lmax, m);
-    }
-}
-
-/// Row `l ≤ L − 2` of column `m ≥ 1` and, in the same pass (the `Q̄_{l−2}` it reads is then
-/// final), [`convert`] of row `l − 2`: one read of `Q̄_{l−2}` instead of two.
-#[inline(always)]
-fn fused<T: Real>(
-    out: &mut [T],
-    k: usize,
-    lmax: usize,
-    l: usize,
-    m: usize,
-    (a, b): (T, T),
-    z: &[T],
-) {
-    let mi = m as isize;
-    let (r_neg, r_p2, r_p1, r_out) = (
-        index(l - 2, -mi),
-        index(l - 2, mi),
-        index(l - 1, mi),
-        index(l, mi),
-    );
-    let (s_row, c_row) = (index(lmax - 1, -mi), index(lmax, -mi));
-    let Some((lo, hi)) = out.split_at_mut_checked(s_row * k) else {
-        return;
-    };
-    let (s, c) = (row_of(hi, k, 0), row_of(hi, k, c_row - s_row));
-    let Some((lo, o)) = split_row(lo, k, r_out) else {
-        return;
-    };
-    let Some((lo, mid)) = lo.split_at_mut_checked(r_p2 * k) else {
-        return;
-    };
-    let Some((p2, rest)) = mid.split_at_mut_checked(k) else {
-        return;
-    };
-    let p1 = row_of(rest, k, r_p1 - r_p2 - 1);
-    let Some(n) = lo.get_mut(r_neg * k..r_neg * k + k) else {
-        return;
-    };
-    for ((((((o, p2), n), &p1), &z), &c), &s) in o
-        .iter_mut()
-        .zip(p2.iter_mut())
-        .zip(n.iter_mut())
-        .zip(p1)
-        .zip(z)
-        .zip(c)
-        .zip(s)
-    {
-        let q2 = *p2;
-        *o = a * z * p1 - b * q2;
-        (*p2, *n) = (q2 * c, q2 * s);
-    }
-}
-
-/// Row `index(l, m)` holds `Q̄_l^m`: write `Q̄·C_m` there and `Q̄·S_m` to row `index(l, −m)`
-/// (`l ≤ L − 2`; `C_m`, `S_m` in rows `index(L, −m)`, `index(L − 1, −m)`).
-#[inline(always)]
-fn convert<T: Real>(out: &mut [T], k: usize, lmax: usize, l: usize, m: usize) {
-    let (s_row, c_row) = (index(lmax - 1, -(m as isize)), index(lmax, -(m as isize)));
-    let Some((lo, hi)) = out.split_at_mut_checked(s_row * k) else {
-        return;
-    };
-    let (s, c) = (row_of(hi, k, 0), row_of(hi, k, c_row - s_row));
-    let (neg, pos) = (index(l, -(m as isize)), index(l, m as isize));
-    let Some((lo2, p)) = split_row(lo, k, pos) else {
-        return;
-    };
-    let Some(n) = lo2.get_mut(neg * k..neg * k + k) else {
-        return;
-    };
-    for (((p, n), &c), &s) in p.iter_mut().zip(n.iter_mut()).zip(c).zip(s) {
-        let q = *p;
-        (*p, *n) = (q * c, q * s);
-    }
-}
-
-/// After column `m ≥ 1`: `(C_{m+1}, S_{m+1})` from `(C_m, S_m)` into column `m + 1`'s rows,
-/// or, for `m = L − 1`, column `L` itself (`Y_L^{±L} = Q̄_L^L·(C_L, S_L)`).
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn next_column<T: Real>(
-    out: &mut [T],
-    k: usize,
-    lmax: usize,
-    m: usize,
-    x: &[T],
-    y: &[T],
-    ta: &[T],
-    qmm: T,
-) {
-    let (s_row, c_row) = (index(lmax - 1, -(m as isize)), index(lmax, -(m as isize)));
-    let Some((lo, hi)) = out.split_at_mut_checked(s_row * k) else {
-        return;
-    };
-    if m + 1 < lmax {
-        // Rows: `S_{m+1}` just below `S_m`; `C_{m+1}` just below `C_m` (2L rows above `S_m`).
-        let Some(sn) = lo.get_mut(lo.len().saturating_sub(k)..) else {
-            return;
-        };
-        let Some((h1, h2)) = hi.split_at_mut_checked((c_row - 1 - s_row) * k) else {
-            return;
-        };
-        let (s, (cn, c)) = (row_of(h1, k, 0), h2.split_at_mut(k.min(h2.len())));
-        for (((((sn, cn), &c), &s), &x), &y) in sn
-            .iter_mut()
-            .zip(cn.iter_mut())
-            .zip(c.iter())
-            .zip(s)
-            .zip(x)
-            .zip(y)
-        {
-            (*cn, *sn) = (x * c - y * s, x * s + y * c);
-        }
-    } else if let Some(&d) = ta.get(index(lmax, lmax as isize)) {
-        // `m = L − 1`: rows `index(L, −L)` (just below `C_{L−1}`) and `index(L, L)`.
-        let q = qmm * d;
-        let Some((h0, h1)) = hi.split_at_mut_checked((c_row - 1 - s_row) * k) else {
-            return;
-        };
-        let s_prev = row_of(h0, k, 0);
-        let Some((yn, rest)) = h1.split_at_mut_checked(k) else {
-            return;
-        };
-        let (c_prev, rest) = rest.split_at_mut(k.min(rest.len()));
-        let Some(yp) = rest.get_mut((2 * lmax - 2) * k..(2 * lmax - 1) * k) else {
-            return;
-        };
-        for (((((yn, yp), &c), &s), &x), &y) in yn
-            .iter_mut()
-            .zip(yp.iter_mut())
-            .zip(c_prev.iter())
-            .zip(s_prev)
-            .zip(x)
-            .zip(y)
-        {
-            let (cl, sl) = (x * c - y * s, x * s + y * c);
-            (*yp, *yn) = (q * cl, q * sl);
-        }
-    }
-}
-
-/// Column `m`'s rows `L − 1` and `L`: `Q̄·C_m` and `Q̄·S_m`, overwriting the `C_m`, `S_m`
-/// they are made from (one pass, every value read before its slot is written).
-#[inline(always)]
-fn last_rows<T: Real>(out: &mut [T], k: usize, lmax: usize, m: usize) {
-    let mi = m as isize;
-    let rows = [
-        index(lmax - 1, -mi),
-        index(lmax - 1, mi),
-        index(lmax, -mi),
-        index(lmax, mi),
-    ];
-    let Some((r01, r23)) = out.split_at_mut_checked(rows[2] * k) else {
-        return;
-    };
-    let Some((r0, r1)) = r01.split_at_mut_checked(rows[1] * k) else {
-        return;
-    };
-    let Some((r2, r3)) = r23.split_at_mut_checked((rows[3] - rows[2]) * k) else {
-        return;
-    };
-    let (Some(s), Some(qa), Some(c), Some(qb)) = (
-        r0.get_mut(rows[0] * k..rows[0] * k + k),
-        r1.get_mut(..k),
-        r2.get_mut(..k),
-        r3.get_mut(..k),
-    ) else {
-        return;
-    };
-    for (((s, qa), c), qb) in s
-        .iter_mut()
-        .zip(qa.iter_mut())
-        .zip(c.iter_mut())
-        .zip(qb.iter_mut())
-    {
-        let (cv, sv, a, b) = (*c, *s, *qa, *qb);
-        (*qa, *s, *qb, *c) = (a * cv, a * sv, b * cv, b * sv);
-    }
 }
 
 /// The recurrence on `W` directions at once, lane `j` of every array being direction `j`:

@@ -4,9 +4,14 @@
 //! Tolerances:
 //! * against the reference: the crate's documented per-band bound `ε·(l+1)²·√((2l+1)/4π)`
 //!   (see tests/reference.rs for why it has that shape), unchanged: batching must lose nothing;
-//! * against `Sh::basis` above `L = 8`: exact equality, because both run the same recurrence
-//!   with the same operations in the same order (the batch only runs several directions side by
-//!   side), so any difference is a bug, not rounding;
+//! * against `Sh::basis`: twice the band bound (both are within it of the truth; the batch runs
+//!   the recurrence on `Y_lm` itself, the single-direction code generated polynomials for
+//!   `L ≤ 8` and the recurrence on `Q̄_l^m` above, so they round differently);
+//! * near a pole, against the leading term of `Y_l,±1` (as tests/extremes.rs checks
+//!   `Sh::basis`): the band's relative error `(l+1)²ε`, plus, for values that are themselves
+//!   subnormal, 1000 smallest subnormals (the recurrence on `Y_lm` runs on subnormal values
+//!   there, each step rounding to the subnormal grid; `Sh::basis` multiplies once by `x` or `y`
+//!   at the end and keeps half a subnormal);
 //! * `eval_batch` against the reference function value `Σ a_i Y_i` (reference `Y_i`, summed in
 //!   f64): the basis error `Σ |a_i|·bound(l_i)` plus the rounding of an `N`-term sum in `T`,
 //!   `N·ε·Σ |a_i Y_i|` (the standard worst-case bound for recursive summation).
@@ -80,13 +85,15 @@ fn basis_batch_meets_the_band_bound_against_the_reference() {
     check_reference::<f64, { coeff_count(32) }>(&f64s);
     let (_, f32s) = read_reference("eval_f32_l64.bin");
     check_reference::<f32, { coeff_count(4) }>(&f32s);
+    check_reference::<f32, { coeff_count(8) }>(&f32s);
+    check_reference::<f32, { coeff_count(12) }>(&f32s);
     check_reference::<f32, { coeff_count(16) }>(&f32s);
     check_reference::<f32, { coeff_count(64) }>(&f32s);
 }
 
-/// Every length from 0 to 3 blocks (covering full blocks and every tail width), compared with
-/// `Sh::basis` direction by direction.
-fn check_ragged<T: Real, const N: usize>(exact: bool) {
+/// Every length from 0 to 3 blocks of 8 (so every vector tail width), compared with `Sh::basis`
+/// direction by direction.
+fn check_ragged<T: Real, const N: usize>() {
     let mut rng = Rng(7);
     for k in 0..=3 * 8 + 1 {
         let d: Vec<Direction<T>> = (0..k)
@@ -102,17 +109,13 @@ fn check_ragged<T: Real, const N: usize>(exact: bool) {
             let b = Sh::<T, N>::basis(dj);
             for i in 0..N {
                 let (got, want) = (out[i * k + j], b[i]);
-                if exact {
-                    assert_eq!(got, want, "K = {k}, direction {j}, Y_{i}");
-                } else {
-                    // Both are within the band bound of the truth.
-                    let tol = 2.0 * band_bound::<T>(band_of(i));
-                    let e = (got - want).abs().to_f64();
-                    assert!(
-                        e <= tol,
-                        "K = {k}, direction {j}, Y_{i}: {e:.3e} > {tol:.3e}"
-                    );
-                }
+                // Both are within the band bound of the truth.
+                let tol = 2.0 * band_bound::<T>(band_of(i));
+                let e = (got - want).abs().to_f64();
+                assert!(
+                    e <= tol,
+                    "K = {k}, direction {j}, Y_{i}: {e:.3e} > {tol:.3e}"
+                );
             }
         }
     }
@@ -120,12 +123,12 @@ fn check_ragged<T: Real, const N: usize>(exact: bool) {
 
 #[test]
 fn every_tail_length_matches_single_direction_evaluation() {
-    check_ragged::<f32, { coeff_count(9) }>(true);
-    check_ragged::<f64, { coeff_count(9) }>(true);
-    check_ragged::<f32, { coeff_count(16) }>(true);
-    check_ragged::<f64, { coeff_count(20) }>(true);
-    check_ragged::<f32, { coeff_count(3) }>(false);
-    check_ragged::<f64, { coeff_count(6) }>(false);
+    check_ragged::<f32, { coeff_count(9) }>();
+    check_ragged::<f64, { coeff_count(9) }>();
+    check_ragged::<f32, { coeff_count(16) }>();
+    check_ragged::<f64, { coeff_count(20) }>();
+    check_ragged::<f32, { coeff_count(3) }>();
+    check_ragged::<f64, { coeff_count(6) }>();
 }
 
 fn check_eval<T: Real, const N: usize>(recs: &[Record]) {
@@ -203,4 +206,47 @@ fn a_nan_direction_poisons_only_its_own_outputs() {
     // constant), Y_1,−1 (y only) and Y_10 (z only) stay finite.
     assert!(out[3 * 3 + 1].is_nan());
     assert!(out[1].is_finite() && out[3 + 1].is_finite() && out[2 * 3 + 1].is_finite());
+}
+
+/// Near a pole `Y_l,±1 → (x, y)·√((2l+1)l(l+1)/8π)·s` with `s = z^(l+1)` for `z = ±1` (relative
+/// correction O(l²ρ²), negligible at ρ ≤ 1e-10), down to the smallest subnormal distance.
+fn near_pole<T: Real, const N: usize>(rhos: &[f64], subnormal: f64) {
+    for &rho in rhos {
+        for (cx, cy) in [(0.6f64, 0.8f64), (-1.0, 0.0), (0.0, -1.0)] {
+            for zs in [1.0f64, -1.0] {
+                let (x, y) = (T::from_f64(rho * cx), T::from_f64(rho * cy));
+                let mut out = vec![T::ZERO; N];
+                basis_batch::<T, N>(&[x], &[y], &[T::from_f64(zs)], &mut out).unwrap();
+                for l in 1..=Sh::<T, N>::L {
+                    let lf = l as f64;
+                    let k = ((2.0 * lf + 1.0) * lf * (lf + 1.0) / (8.0 * std::f64::consts::PI))
+                        .sqrt()
+                        * zs.powi(l as i32 + 1);
+                    for (i, c) in [(l * l + l + 1, x.to_f64()), (l * l + l - 1, y.to_f64())] {
+                        let want = k * c;
+                        let got = out[i].to_f64();
+                        let tol = ((l + 1) * (l + 1)) as f64 * T::EPSILON.to_f64() * want.abs()
+                            + 1000.0 * subnormal;
+                        assert!(
+                            (got - want).abs() <= tol,
+                            "{} ρ={rho:e} z={zs} l={l} i={i}: {got:e} vs {want:e}",
+                            T::NAME
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn near_poles_follow_the_leading_term_down_to_subnormal_distances() {
+    let s32 = f32::from_bits(1) as f64;
+    let r32 = [1e-10, 1e-20, 1e-30, 1e-38, 1e-40, 1e-44, s32];
+    near_pole::<f32, { coeff_count(8) }>(&r32, s32);
+    near_pole::<f32, { coeff_count(32) }>(&r32, s32);
+    let s64 = f64::from_bits(1);
+    let r64 = [1e-10, 1e-150, 1e-300, 1e-310, 1e-320, s64];
+    near_pole::<f64, { coeff_count(8) }>(&r64, s64);
+    near_pole::<f64, { coeff_count(64) }>(&r64, s64);
 }
