@@ -1,11 +1,13 @@
-//! Rotation benches: the sampling (`A⁻¹`) method against the Ivanic–Ruedenberg recurrence, per
+//! Rotation benches: the sampling (`A⁻¹`) method, the ZXZXZ method and the Ivanic–Ruedenberg
+//! recurrence, per
 //! band limit and precision, for one vector (rotation built and applied), three channels
 //! (RGB), building the explicit block matrix, and applying a built matrix; next to the floor
 //! kernel, one multiply-add and store per band-matrix entry (`Σ_{l≤L}(2l+1)²`, see
 //! `common::floor`).
 //!
 //! Read a result as `time / floor time` at the same `L`. The crossover between the methods is
-//! what `shkernel::rotation::SAMPLING_MAX_L_F32` / `_F64` and `MATRIX_SAMPLING_MAX_L` record.
+//! what `shkernel::rotation::ZXZXZ_MAX_L`, `SAMPLING_MAX_L_F32` / `_F64` and
+//! `MATRIX_SAMPLING_MAX_L` record.
 
 // The shared band-limit macro is not used here.
 #[allow(unused_macros)]
@@ -54,6 +56,19 @@ fn ivanic<T: Real, const N: usize, const C: usize>(
     f: &[Sh<T, N>; C],
 ) -> [Sh<T, N>; C] {
     r.rotate_ivanic(f)
+}
+
+#[inline(never)]
+fn zxzxz<T: Real, const N: usize, const C: usize>(
+    r: &Rotation<T>,
+    f: &[Sh<T, N>; C],
+) -> [Sh<T, N>; C] {
+    r.rotate_zxzxz(f)
+}
+
+#[inline(never)]
+fn matrix_zxzxz<T: Real, const N: usize, const K: usize>(r: &Rotation<T>) -> ShRotation<T, N, K> {
+    r.matrix_zxzxz()
 }
 
 #[inline(never)]
@@ -114,6 +129,15 @@ fn group<T: Real>(c: &mut Criterion) {
                 });
                 g.bench_function(BenchmarkId::new("sampling_matrix", $l), |b| {
                     b.iter(|| matrix_sampling::<T, N, K>(black_box(next())))
+                });
+                g.bench_function(BenchmarkId::new("zxzxz_one", $l), |b| {
+                    b.iter(|| zxzxz(black_box(next()), black_box(&[f])))
+                });
+                g.bench_function(BenchmarkId::new("zxzxz_rgb", $l), |b| {
+                    b.iter(|| zxzxz(black_box(next()), black_box(&rgb)))
+                });
+                g.bench_function(BenchmarkId::new("zxzxz_matrix", $l), |b| {
+                    b.iter(|| matrix_zxzxz::<T, N, K>(black_box(next())))
                 });
             }
             g.bench_function(BenchmarkId::new("ivanic_one", $l), |b| {

@@ -12,7 +12,7 @@
 //!   a test scene (a small sun plus a sky) against the scene's closed-form projection, and the
 //!   scene's relative L2 truncation error at this L;
 //! * rotation: `‖R·a − reference‖/‖a‖`, the reference being `f ∘ Rᵀ` projected exactly by
-//!   Gauss–Legendre quadrature in f64 (independent of both rotation methods).
+//!   Gauss–Legendre quadrature in f64 (independent of the three rotation methods).
 //!
 //! Prints a markdown table and writes `tradeoff.csv` and `pareto.svg` (error vs time, the
 //! Pareto front per operation) into `target/tradeoff/` (under `CARGO_TARGET_DIR` when set).
@@ -413,13 +413,21 @@ where
     let err_of = |g: &Sh<T, N>| (g.cast::<f64>() - want).norm_squared().sqrt() / norm;
     let r = test_rotation::<T>();
     let rgb = [f, f * T::from_f64(0.5), f * T::from_f64(-0.25)];
-    for (method, sampling) in [("sampling", true), ("ivanic", false)] {
-        let rot = |x: &[Sh<T, N>; 1]| {
-            if sampling {
-                r.rotate_sampling(x)
-            } else {
-                r.rotate_ivanic(x)
-            }
+    #[derive(Clone, Copy, PartialEq)]
+    enum M {
+        Sampling,
+        Zxzxz,
+        Ivanic,
+    }
+    for (method, which) in [
+        ("sampling", M::Sampling),
+        ("zxzxz", M::Zxzxz),
+        ("ivanic", M::Ivanic),
+    ] {
+        let rot = |x: &[Sh<T, N>; 1]| match which {
+            M::Sampling => r.rotate_sampling(x),
+            M::Zxzxz => r.rotate_zxzxz(x),
+            M::Ivanic => r.rotate_ivanic(x),
         };
         let [g] = rot(&[f]);
         let err = err_of(&g);
@@ -427,12 +435,10 @@ where
             black_box(rot(black_box(&[f])));
         });
         ctx.push::<T, N>("rotate 1 vector", "-", method, "-", t, err, None);
-        let rgb_rot = |x: &[Sh<T, N>; 3]| {
-            if sampling {
-                r.rotate_sampling(x)
-            } else {
-                r.rotate_ivanic(x)
-            }
+        let rgb_rot = |x: &[Sh<T, N>; 3]| match which {
+            M::Sampling => r.rotate_sampling(x),
+            M::Zxzxz => r.rotate_zxzxz(x),
+            M::Ivanic => r.rotate_ivanic(x),
         };
         // Channel c is s_c·f, so its reference is s_c·want and its error relative to ‖s_c·f‖.
         let err = rgb_rot(&rgb)
@@ -445,10 +451,10 @@ where
         });
         ctx.push::<T, N>("rotate RGB", "-", method, "-", t, err, None);
         let build = || -> shkernel::ShRotation<T, N, K> {
-            if sampling {
-                black_box(&r).matrix_sampling()
-            } else {
-                black_box(&r).matrix_ivanic()
+            match which {
+                M::Sampling => black_box(&r).matrix_sampling(),
+                M::Zxzxz => black_box(&r).matrix_zxzxz(),
+                M::Ivanic => black_box(&r).matrix_ivanic(),
             }
         };
         let m = build();

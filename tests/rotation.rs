@@ -1,4 +1,4 @@
-//! Rotation: both methods against evaluation at the inverse-rotated direction and against the
+//! Rotation: every method (sampling, Ivanic–Ruedenberg, ZXZXZ) against evaluation at the inverse-rotated direction and against the
 //! quadrature reference `D_l[n][m] = ∫ Y_ln(ω) Y_lm(Rᵀω) dω`; group properties; the Z and
 //! zonal fast paths; typed errors for bad input.
 
@@ -24,13 +24,17 @@ enum Method {
     Default,
     Sampling,
     Ivanic,
+    Zxzxz,
 }
+
+const METHODS: [Method; 3] = [Method::Sampling, Method::Ivanic, Method::Zxzxz];
 
 fn rotate<const N: usize>(r: &Rotation<f64>, f: &Sh<f64, N>, m: Method) -> Sh<f64, N> {
     match m {
         Method::Default => r.rotate(f),
         Method::Sampling => r.rotate_sampling(core::array::from_ref(f))[0],
         Method::Ivanic => r.rotate_ivanic(core::array::from_ref(f))[0],
+        Method::Zxzxz => r.rotate_zxzxz(core::array::from_ref(f))[0],
     }
 }
 
@@ -58,7 +62,7 @@ fn rotate_then_evaluate_f64_both_methods() {
     // ‖Y(ω)‖ = (L+1)/√(4π) ≤ 3.7 here, plus the evaluation's own ≤ 2e-15 rounding.
     macro_rules! check {
         ($($l:literal),*) => {$(
-            for m in [Method::Default, Method::Sampling, Method::Ivanic] {
+            for m in [Method::Default, Method::Sampling, Method::Ivanic, Method::Zxzxz] {
                 let e = eval_error_f64::<{ n($l) }>(m, 40, $l);
                 println!("f64 L={} {:?}: {e:.2e}", $l, m);
                 assert!(e <= 1e-13, "L={} {:?}: {e:e}", $l, m);
@@ -76,24 +80,35 @@ fn rotate_then_evaluate_f32() {
     fn run<const N: usize>(seed: u64) -> f64 {
         let mut rng = Rng::new(seed);
         let mut worst: f64 = 0.0;
+        let mut per_method = [0.0f64; 4];
         for _ in 0..60 {
             let rm = quat_matrix(rng.quaternion());
             let r32 = Rotation::<f32>::from_matrix(rm.map(|row| row.map(|v| v as f32))).unwrap();
             let f32v = Sh::<f32, N>::from_array(core::array::from_fn(|_| rng.uniform() as f32));
             let f = f32v.cast::<f64>();
-            for g32 in [
+            for (k, g32) in [
                 r32.rotate(&f32v),
                 r32.rotate_ivanic(&[f32v])[0],
                 r32.rotate_sampling(&[f32v])[0],
-            ] {
+                r32.rotate_zxzxz(&[f32v])[0],
+            ]
+            .into_iter()
+            .enumerate()
+            {
                 let g = g32.cast::<f64>();
                 for _ in 0..6 {
                     let w = rng.direction();
                     let e = (g.eval(dir(w)) - f.eval(dir(mul_t(&rm, w)))).abs();
                     worst = worst.max(e / f.norm());
+                    per_method[k] = per_method[k].max(e / f.norm());
                 }
             }
         }
+        println!(
+            "f32 L={}: default / ivanic / sampling / zxzxz {:?}",
+            Sh::<f32, N>::L,
+            per_method.map(|e| format!("{e:.2e}"))
+        );
         worst
     }
     let errs = [
@@ -116,10 +131,31 @@ fn check_against_reference<const N: usize, const K: usize>(r: &Rotation<f64>, to
     let reference = reference_blocks::<N>(&r.matrix3());
     let s: ShRotation<f64, N, K> = r.matrix_sampling();
     let i: ShRotation<f64, N, K> = r.matrix_ivanic();
+    let z: ShRotation<f64, N, K> = r.matrix_zxzxz();
     for (l, d) in reference.iter().enumerate() {
         let es = max_abs(s.band(l).unwrap(), d);
         let ei = max_abs(i.band(l).unwrap(), d);
-        assert!(es <= tol && ei <= tol, "l={l}: sampling {es:e}, IR {ei:e}");
+        let ez = max_abs(z.band(l).unwrap(), d);
+        assert!(
+            es <= tol && ei <= tol && ez <= tol,
+            "l={l}: sampling {es:e}, IR {ei:e}, ZXZXZ {ez:e}"
+        );
+    }
+    // The one-vector ZXZXZ path (not the matrix) against the reference blocks, on the
+    // coefficient vector e_m of every column at once: a random f, ‖f‖ ≤ √N, tol·‖f‖.
+    let mut rng = Rng::new(N as u64);
+    let f = random_sh::<N>(&mut rng);
+    let g = r.rotate_zxzxz(&[f])[0];
+    for (l, d) in reference.iter().enumerate() {
+        let (o, w) = (l * l, 2 * l + 1);
+        for a in 0..w {
+            let want: f64 = (0..w).map(|b| d[a * w + b] * f[o + b]).sum();
+            assert!(
+                (g[o + a] - want).abs() <= tol * f.norm(),
+                "l={l} vector: {:e}",
+                (g[o + a] - want).abs()
+            );
+        }
     }
 }
 
@@ -182,8 +218,12 @@ fn group_properties() {
     let f = random_sh::<N>(&mut rng);
     let id = Rotation::<f64>::IDENTITY;
     assert!(
-        id.rotate(&f) == f && id.rotate_ivanic(&[f])[0] == f && id.rotate_sampling(&[f])[0] == f
+        id.rotate(&f) == f
+            && id.rotate_ivanic(&[f])[0] == f
+            && id.rotate_sampling(&[f])[0] == f
+            && id.rotate_zxzxz(&[f])[0] == f
     );
+    assert_eq!(id.matrix_zxzxz::<N, K>(), ShRotation::identity());
     assert_eq!(id.matrix::<N, K>(), ShRotation::identity());
     for _ in 0..5 {
         let (r1, r2) = (rotation(rng.quaternion()), rotation(rng.quaternion()));
@@ -191,7 +231,7 @@ fn group_properties() {
         let theta = 3.0 * rng.uniform();
         let fwd = Rotation::from_axis_angle(axis, theta).unwrap();
         let back = Rotation::from_axis_angle(axis, -theta).unwrap();
-        for m in [Method::Sampling, Method::Ivanic] {
+        for m in METHODS {
             // R(θ) then R(−θ): orthogonal blocks with ‖f‖ ≈ 3.6 and κ·ε errors: 1e-13.
             let rt = rotate(&back, &rotate(&fwd, &f, m), m);
             assert!(max_abs(rt.as_array(), f.as_array()) <= 1e-13, "{m:?}");
@@ -207,6 +247,7 @@ fn group_properties() {
         for build in [
             Rotation::matrix_sampling::<N, K>,
             Rotation::matrix_ivanic::<N, K>,
+            Rotation::matrix_zxzxz::<N, K>,
         ] {
             let (d1, d2, d12) = (build(&r1), build(&r2), build(&(r1 * r2)));
             let inv = build(&r1.inverse());
@@ -257,19 +298,37 @@ fn channels_and_matrix_agree_with_single_vector() {
     for c in 0..3 {
         // Same operations in the same order per channel: bit-identical.
         assert!(together[c] == r.rotate(&rgb[c]));
-        // A⁻¹(C f) against (A⁻¹C) f: rounding of two products of 13×13 sums, 1e-14.
+        // The default (ZXZXZ at L = 6) against the sampled matrix (A⁻¹C) f: two methods'
+        // rounding, sums of ≤ 13 products of O(1) values each, 1e-14.
         assert!(max_abs(by_matrix[c].as_array(), together[c].as_array()) <= 1e-14);
         let mut inplace = rgb[c];
         r.rotate_in_place(&mut inplace);
         assert!(inplace == together[c]);
     }
-    // The recurrence's channel path (the default above SAMPLING_MAX_L_F64 = 10) shares the band
-    // matrices: bit-identical to one channel at a time.
+    // ZXZXZ: the angles are shared, each channel goes through the same per-band code.
+    let zx = r.rotate_zxzxz(&rgb);
+    let zm: ShRotation<f64, N, { block_len(6) }> = r.matrix_zxzxz();
+    for c in 0..3 {
+        assert!(zx[c] == r.rotate_zxzxz(&[rgb[c]])[0]);
+        // Z Xᵀ Z X Z f against the same product on the columns e_m: rounding of two 13-term
+        // sums and five rotations, 1e-14.
+        assert!(max_abs(zm.apply(&rgb[c]).as_array(), zx[c].as_array()) <= 1e-14);
+    }
+    // At L = 12 the default is ZXZXZ (3 ≤ L ≤ ZXZXZ_TABLE_MAX_L); the recurrence's channel path
+    // (the default above 16) shares the band matrices: both bit-identical to one channel at a
+    // time.
     let big: [Sh<f64, { n(12) }>; 3] = core::array::from_fn(|_| random_sh(&mut rng));
     let together = r.rotate_channels(&big);
+    let ir = r.rotate_ivanic(&big);
     for c in 0..3 {
-        assert!(together[c] == r.rotate_ivanic(&[big[c]])[0]);
+        assert!(together[c] == r.rotate_zxzxz(&[big[c]])[0]);
         assert!(together[c] == r.rotate(&big[c]));
+        assert!(ir[c] == r.rotate_ivanic(&[big[c]])[0]);
+    }
+    let huge: [Sh<f64, { n(18) }>; 2] = core::array::from_fn(|_| random_sh(&mut rng));
+    let together = r.rotate_channels(&huge);
+    for c in 0..2 {
+        assert!(together[c] == r.rotate_ivanic(&[huge[c]])[0]);
     }
 }
 
@@ -310,6 +369,11 @@ fn ivanic_high_band_limits() {
     let f = random_sh::<{ n(20) }>(&mut rng);
     let (a, b) = (r.rotate_sampling(&[f])[0], r.rotate_ivanic(&[f])[0]);
     assert!(max_abs(a.as_array(), b.as_array()) <= 1e-13);
+    // Likewise the ZXZXZ entry point above its stored X tables.
+    let c = r.rotate_zxzxz(&[f])[0];
+    assert!(max_abs(c.as_array(), b.as_array()) <= 1e-13);
+    let mz: ShRotation<f64, { n(20) }, { block_len(20) }> = r.matrix_zxzxz();
+    assert!(max_abs(mz.apply(&f).as_array(), b.as_array()) <= 1e-13);
 }
 
 #[test]
@@ -329,6 +393,12 @@ fn z_fast_path_agrees_with_general_path() {
             .unwrap()
             .rotate_sampling(&[f])[0];
         assert!(max_abs(fast.as_array(), sampled.as_array()) <= 1e-13 * f.norm());
+        // ZXZXZ of a z rotation: β = 0 exactly, so only Z(α + γ) acts (b = 0 is the replaced
+        // branch); same bound.
+        let zx = Rotation::from_axis_angle(Direction::Z, a)
+            .unwrap()
+            .rotate_zxzxz(&[f])[0];
+        assert!(max_abs(fast.as_array(), zx.as_array()) <= 1e-13 * f.norm());
     }
     // A quarter turn moves +x to +y: the lobe Y_11 ∝ x becomes Y_1,−1 ∝ y.
     let mut f = Sh::<f64, 4>::zero();

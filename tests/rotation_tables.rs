@@ -1,9 +1,15 @@
 //! The stored sampling sets: condition numbers recomputed here (own Jacobi eigensolver on
 //! `AᵀA`, `A` from the crate's evaluation at the stored directions) meet the documented bound
 //! and match the generator's figures, the directions are unit, and the stored `A⁻¹` inverts
-//! `A` in both precisions.
+//! `A` in both precisions. The ZXZXZ method's `X_l = D_l(R_x(90°))` are orthogonal, match the
+//! quadrature reference, and have exact zeros off their parity pattern.
 
-use shkernel::rotation::{sampling_condition_number, sampling_table, SAMPLING_TABLE_MAX_L};
+#[path = "common_rot/mod.rs"]
+mod common_rot;
+
+use shkernel::rotation::{
+    sampling_condition_number, sampling_table, zxzxz_table, SAMPLING_TABLE_MAX_L, ZXZXZ_TABLE_MAX_L,
+};
 use shkernel::{Direction, Sh};
 
 /// Eigenvalues of a symmetric matrix (cyclic Jacobi, written for this test).
@@ -119,4 +125,55 @@ fn stored_inverse_inverts_and_directions_are_unit() {
             assert_eq!(*a as f32, *b);
         }
     }
+}
+
+#[test]
+fn zxzxz_tables_are_the_quarter_turn_about_x() {
+    assert_eq!(ZXZXZ_TABLE_MAX_L, 16);
+    // R_x(90°): y → z, z → −y.
+    let rx = [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]];
+    let reference = common_rot::reference_blocks::<{ common_rot::n(16) }>(&rx);
+    for (l, d) in reference.iter().enumerate().skip(2) {
+        let w = 2 * l + 1;
+        let (mut x, mut x32) = (vec![0.0f64; w * w], vec![0.0f32; w * w]);
+        assert!(zxzxz_table::<f64>(l, &mut x) && zxzxz_table::<f32>(l, &mut x32));
+        // The f32 table is the f64 one rounded once.
+        for (a, b) in x.iter().zip(&x32) {
+            assert_eq!(*a as f32, *b);
+        }
+        // An independent computation: D_l(R_x) = ∫ Y_ln(ω) Y_lm(R_xᵀω) dω by exact quadrature
+        // (sums of ≤ 17·34 products of O(1) values: rounding ≤ 1e-14); the stored values
+        // are correctly rounded, so 2e-14.
+        let err = x
+            .iter()
+            .zip(d)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(err <= 2e-14, "l={l}: {err:e}");
+        let mut nonzero = 0;
+        for n in 0..w {
+            for m in 0..w {
+                // Parity pattern: zeros off it are exact, and the quadrature agrees that they
+                // vanish.
+                let class = |k: usize| 2 * usize::from(k < l) + ((l + k.abs_diff(l)) & 1);
+                let swap = |c: usize| ((c & 1) << 1) | (c >> 1);
+                if class(n) != swap(class(m)) {
+                    assert_eq!(x[n * w + m], 0.0, "l={l} ({n}, {m})");
+                    assert!(d[n * w + m].abs() <= 2e-14);
+                } else if x[n * w + m] != 0.0 {
+                    nonzero += 1;
+                }
+                // Orthogonal: X Xᵀ = I, w-term sums of O(1) products: 1e-14.
+                let g: f64 = (0..w).map(|k| x[n * w + k] * x[m * w + k]).sum();
+                let want = if n == m { 1.0 } else { 0.0 };
+                assert!((g - want).abs() <= 1e-14, "l={l} XXᵀ ({n}, {m}): {g:e}");
+            }
+        }
+        println!("l = {l:2}: {nonzero} non-zero entries of {}", w * w);
+        // About a quarter of the entries: the four blocks hold ⌈w²/4⌉.
+        assert!(nonzero <= (w * w).div_ceil(4), "l={l}: {nonzero}");
+    }
+    let mut out = [0.0f64; 9];
+    assert!(!zxzxz_table::<f64>(1, &mut out) && !zxzxz_table::<f64>(17, &mut [0.0; 35 * 35]));
+    assert!(!zxzxz_table::<f64>(2, &mut out), "wrong length");
 }

@@ -9,11 +9,13 @@
 pub mod dd;
 pub mod eval;
 pub mod rotation;
+pub mod zxzxz;
 
 /// Every generated file: (path relative to the repository root, contents).
 pub fn outputs() -> Vec<(&'static str, String)> {
     vec![
         ("src/generated/eval.rs", eval::source(eval::MAX_UNROLLED_L)),
         ("src/generated/rotation.rs", rotation::source()),
+        ("src/generated/zxzxz.rs", zxzxz::source()),
     ]
 }

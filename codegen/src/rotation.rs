@@ -54,10 +54,10 @@ pub const SEEDS: [(usize, u64); MAX_TABLE_L - 1] = [
 ];
 
 /// xorshift64* (Vigna): tiny, deterministic, good enough for starting points.
-struct Rng(u64);
+pub(crate) struct Rng(u64);
 
 impl Rng {
-    fn new(seed: u64) -> Self {
+    pub(crate) fn new(seed: u64) -> Self {
         // splitmix64 scrambles small seeds into a non-zero state.
         let mut z = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -75,7 +75,7 @@ impl Rng {
         (self.next() >> 11) as f64 * (2.0 / (1u64 << 53) as f64) - 1.0
     }
     /// Uniform on the sphere by rejection from the cube (no transcendental functions).
-    fn direction(&mut self) -> [f64; 3] {
+    pub(crate) fn direction(&mut self) -> [f64; 3] {
         loop {
             let v = [self.uniform(), self.uniform(), self.uniform()];
             let r2 = dot(v, v);
@@ -356,7 +356,11 @@ pub fn optimise(l: usize, seed: u64) -> Vec<[f64; 3]> {
 /// `Q̄`-recurrence band `l` at the unit vector `p`, in double-double: `Y_l,m(p)` for
 /// `m = −l..=l` (the crate's no-Condon–Shortley real basis, see `src/recurrence.rs`).
 pub fn band_dd(l: usize, p: [f64; 3]) -> Vec<Dd> {
-    let (x, y, z) = (Dd::new(p[0]), Dd::new(p[1]), Dd::new(p[2]));
+    band_dd_at(l, [Dd::new(p[0]), Dd::new(p[1]), Dd::new(p[2])])
+}
+
+/// [`band_dd`] at a double-double point.
+pub fn band_dd_at(l: usize, [x, y, z]: [Dd; 3]) -> Vec<Dd> {
     let one = Dd::new(1.0);
     let mut out = vec![Dd::new(0.0); 2 * l + 1];
     let (mut c, mut s) = (one, Dd::new(0.0));
@@ -402,9 +406,13 @@ pub fn band_dd(l: usize, p: [f64; 3]) -> Vec<Dd> {
 /// `A⁻¹` (row-major, `g_n = Σ_i A⁻¹_ni c_i`) of `A_in = Y_ln(p_i)`, by Gauss–Jordan elimination
 /// with partial pivoting in double-double.
 pub fn inverse_dd(l: usize, p: &[[f64; 3]]) -> Vec<Dd> {
-    let n = 2 * l + 1;
+    invert_dd(2 * l + 1, p.iter().flat_map(|&pi| band_dd(l, pi)).collect())
+}
+
+/// The inverse of the row-major `n×n` matrix `a`, by Gauss–Jordan elimination with partial
+/// pivoting in double-double.
+pub fn invert_dd(n: usize, mut a: Vec<Dd>) -> Vec<Dd> {
     let zero = Dd::new(0.0);
-    let mut a: Vec<Dd> = p.iter().flat_map(|&pi| band_dd(l, pi)).collect();
     let mut inv = vec![zero; n * n];
     for i in 0..n {
         inv[i * n + i] = Dd::new(1.0);
@@ -435,7 +443,7 @@ pub fn inverse_dd(l: usize, p: &[[f64; 3]]) -> Vec<Dd> {
     inv
 }
 
-fn lit64(v: f64) -> String {
+pub(crate) fn lit64(v: f64) -> String {
     let s = format!("{v:?}");
     if s.contains('.') || s.contains('e') {
         s
@@ -453,7 +461,7 @@ fn lit32(v: f64) -> String {
     }
 }
 
-fn array(s: &mut String, doc: &str, name: &str, ty: &str, vals: &[f64], per_row: usize) {
+pub(crate) fn array(s: &mut String, doc: &str, name: &str, ty: &str, vals: &[f64], per_row: usize) {
     let lit = if ty == "f32" { lit32 } else { lit64 };
     writeln!(s, "{doc}\nstatic {name}: [{ty}; {}] = [", vals.len()).unwrap();
     for row in vals.chunks(per_row) {

@@ -4,3 +4,5 @@
 pub(crate) mod eval;
 #[rustfmt::skip]
 pub(crate) mod rotation;
+#[rustfmt::skip]
+pub(crate) mod zxzxz;

@@ -13,7 +13,22 @@
 //!
 //! ## Methods
 //!
-//! * **Sampling** ([`Rotation::rotate_sampling`], the default for `L ≤ 16` in f32, `≤ 10` in f64):
+//! * **ZXZXZ** ([`Rotation::rotate_zxzxz`], the default for `3 ≤ L ≤ 16`, see below):
+//!   `R = R_z(α) R_y(β) R_z(γ)` and `R_y(β) = R_x(−90°) R_z(β) R_x(90°)`, so each band is
+//!   `D_l = Z_l(α) · X_lᵀ · Z_l(β) · X_l · Z_l(γ)` applied right to left, with the fixed
+//!   orthogonal `X_l = D_l(R_x(90°))` and the `O(l)` z-rotations of [`Rotation::rotate_z_cos_sin`]
+//!   (`cos mθ, sin mθ` by complex powers). The angles come without trigonometry from
+//!   half-angle products of the quaternion's components (formed from `R` without a square
+//!   root, Shepperd's branch on the largest component) and one inverse square root; the
+//!   construction is well conditioned at 180° turns and next to the identity (see
+//!   `zxzxz.rs`). `X_l` has a parity pattern that leaves four dense blocks, `⌈(2l+1)²/4⌉`
+//!   entries; each product with `X_l` or `X_lᵀ` is generated straight-line code
+//!   (`codegen/src/zxzxz.rs`, constants in the code, the blocks also stored per band and
+//!   precision for [`zxzxz_table`]), for bands `2..=`[`ZXZXZ_TABLE_MAX_L`]` = 16`; above it the
+//!   recurrence. Cost per band: `≈ (2l+1)²/2` multiply-adds plus `6l` for the three
+//!   z-rotations, no evaluations, no `A⁻¹`.
+//! * **Sampling** ([`Rotation::rotate_sampling`], the primary method, the default at
+//!   `L = 2`):
 //!   for each band `l ≥ 2`, `2l+1` stored directions `p_i` with `A_in = Y_ln(p_i)`;
 //!   `g_l = A⁻¹ c` with `c_i = Σ_m f_lm Y_lm(Rᵀ p_i)`, the band evaluated at the inverse-rotated
 //!   directions. Only band `l` is evaluated there: by generated straight-line code in the
@@ -29,7 +44,7 @@
 //!   compile-time chain `if L >= l { band::<l>() }`, so a binary built for `L` links only the
 //!   tables of bands `≤ L` in its precision. Above band 16 the sampling entry points use the
 //!   recurrence for the remaining bands.
-//! * **Ivanic–Ruedenberg** ([`Rotation::rotate_ivanic`], the default above those): band `l` of `D` from band `l−1` and band 1 with the 1996 recurrence
+//! * **Ivanic–Ruedenberg** ([`Rotation::rotate_ivanic`], the default above `L = 16`): band `l` of `D` from band `l−1` and band 1 with the 1996 recurrence
 //!   and its 1998 errata, written for this basis (see `ivanic.rs`); any `L ≤ 64`, no tables
 //!   (a 129-entry `√k` table), `O(1)` work per matrix entry: each row of `D_l` is a
 //!   combination of at most five rows of `D_{l−1}`. Stack: two `4N`-entry buffers. Its
@@ -56,49 +71,96 @@
 //! ## Accuracy
 //!
 //! Rotate-then-evaluate against evaluation at `Rᵀω` (`tests/rotation.rs`, max over random
-//! rotations and directions, relative to `‖a‖`): `≤ 8e-15` in f64 for every `L ≤ 12` and both
-//! methods, `≤ 6e-7` in f32 for `L ≤ 8`. Both methods match `D_l[n][m] = ∫ Y_ln(ω)
-//! Y_lm(Rᵀω) dω` by exact quadrature to `2e-14` (f64, `L ≤ 12`).
+//! rotations and directions, relative to `‖a‖`): `≤ 8e-15` in f64 for every `L ≤ 12` and all
+//! three methods (ZXZXZ: `7.2e-15` at `L = 12`), `≤ 7.5e-7` in f32 for `L ≤ 8` (the bound is
+//! `1e-6`). All three match `D_l[n][m] = ∫ Y_ln(ω) Y_lm(Rᵀω) dω` by exact quadrature to
+//! `2e-14` (f64, `L ≤ 12`), also at 180° turns and turns within `1e-7` rad of the identity.
 //!
 //! ## Choosing the method
 //!
-//! Measured on the reference machine (2-core AMD EPYC Zen 4 shared with other jobs, so absolute times
-//! are inflated and vary by ±15 %; criterion medians of `benches/rotation.rs`, rotation built
-//! and applied to one vector, default x86-64 target: SSE2, no FMA), µs, f32 / f64:
+//! Measured on the reference machine (2-core AMD EPYC Zen 4 shared with other jobs, so absolute
+//! times are inflated and vary by ±15 % or more; criterion medians of `benches/rotation.rs`,
+//! rotation built and applied to one vector, default x86-64 target: SSE2, no FMA; in
+//! parentheses the ratio to the floor kernel of the same run), ns:
 //!
-//! | L | 2 | 4 | 6 | 8 | 10 | 12 | 16 |
-//! |---|---|---|---|---|---|---|---|
-//! | sampling | 0.018 / 0.029 | 0.088 / 0.150 | 0.28 / 0.60 | 0.58 / 1.25 | 2.53 / 4.59 | 3.82 / 7.27 | 11.7 / 17.1 |
-//! | recurrence | 0.18 / 0.17 | 0.83 / 0.67 | 2.16 / 1.63 | 3.86 / 5.06 | 6.99 / 4.31 | 9.72 / 7.29 | 24.3 / 15.2 |
+//! | L | 2 | 3 | 4 | 5 | 6 | 8 | 12 | 16 |
+//! |---|---|---|---|---|---|---|---|---|
+//! | f32 sampling | 24 (5.5) | 68 (5.4) | 93 (4.5) | 220 (6.5) | 351 (7.5) | 710 (8.0) | 3 707 (13) | 17 297 (29) |
+//! | f32 ZXZXZ | 31 (7.1) | 46 (3.7) | 61 (3.0) | 138 (4.1) | 236 (5.0) | 340 (3.8) | 1 190 (4.3) | 2 152 (3.6) |
+//! | f32 recurrence | 207 | 541 | 1 541 | 1 753 | 3 059 | 4 707 | 14 606 | 23 715 |
+//! | f64 sampling | 31 (3.4) | 85 (4.7) | 181 (5.2) | 350 (6.5) | 749 (6.9) | 1 686 (9.2) | 7 186 (15) | 17 812 (14) |
+//! | f64 ZXZXZ | 35 (3.8) | 61 (3.4) | 89 (2.5) | 134 (2.5) | 143 (1.3) | 261 (1.4) | 1 041 (2.2) | 2 634 (2.0) |
+//! | f64 recurrence | 220 | 420 | 982 | 1 583 | 2 412 | 3 124 | 8 410 | 18 387 |
 //!
-//! (Columns 10–16: a later, quiet run, after bands 9–16 stopped forming the lower bands.)
+//! ZXZXZ costs `O(l²)` per band with a small constant (no evaluations), so it wins from `L = 3`
+//! on, by 1.5× at `L = 3`–`5` and 8× (f32) at `L = 16`; at `L = 2` its fixed cost (the angles:
+//! a square root and a division on the critical path) loses to sampling by 10–30 %. So
+//! [`Rotation::rotate`] and [`Rotation::rotate_channels`] use ZXZXZ for
+//! [`ZXZXZ_MIN_L_F32`] `=` [`ZXZXZ_MIN_L_F64`] `= 3 ≤ L ≤` [`ZXZXZ_TABLE_MAX_L`] `= 16`,
+//! sampling at `L = 2` (`L ≤` [`SAMPLING_MAX_L_F32`] / [`SAMPLING_MAX_L_F64`] where ZXZXZ does
+//! not apply), the recurrence above 16. Sampling remains available by name and fully tested;
+//! the default only follows these measurements. On targets without SIMD floats (Cortex-M,
+//! RISC-V) the same limits apply, no target-specific constant: on the Cortex-M4F
+//! (`examples/firmware`, `--test cost`) one f32 rotation at `L = 4` takes 588 instructions and
+//! 408 B of stack by ZXZXZ against 2 166 and 736 B by sampling; at `L = 2` ZXZXZ would take 275
+//! instructions against 307, but two of them are `vsqrt` and `vdiv` (14 cycles each), so the
+//! cycles are even and the default there, the firmware case, stays sampling. Three channels
+//! cost about 2× one channel by ZXZXZ (only the angles are shared).
 //!
-//! Sampling evaluates band `l` at `2l+1` directions, `O(l)` each for `l ≤ 8` (straight-line
-//! code) and `O(l²)` above (the column recurrence down to band `l`, only band `l` formed), so
-//! `O(L³)` to `O(L⁴)` in all;
-//! the recurrence is `O(1)` per entry, `O(L³)`, with a larger constant. So
-//! [`Rotation::rotate`] and [`Rotation::rotate_channels`] sample for
-//! `L ≤` [`SAMPLING_MAX_L_F32`] `= 16` in f32 (every stored band; 2.1× faster at `L = 16`) and
-//! `L ≤` [`SAMPLING_MAX_L_F64`] `= 10` in f64. Building the explicit matrix crosses over earlier,
-//! because sampling then needs the `(2l+1)³` product `A⁻¹C`: in f32 sampling is faster up to
-//! `L = 8` (2.2 against 3.5 µs; 8.1 against 6.2 at `L = 10`), in f64 up to `L = 5` (0.73
-//! against 1.28 µs; 2.18 against 1.69 at `L = 6`), so [`Rotation::matrix`] samples for
-//! `L ≤` [`MATRIX_SAMPLING_MAX_L`] `= 6` (2.4× faster in f32 at `L = 6`, 1.3× slower in f64).
-//! Three channels at once cost 1.6–2.2× one channel by sampling (bands `≥ 4` share the
-//! evaluations) and 1.1–1.3× by the recurrence (the matrices are shared).
+//! Building the explicit matrix by ZXZXZ (the band product applied to each `e_m`, `(2l+1)`
+//! applications per band) is not faster than sampling's `A⁻¹C` at small `L` (f32: 75 / 443 /
+//! 1 329 ns at `L = 2 / 4 / 6` against 92 / 288 / 1 009) and wins only at `L ≥ 8` in f64 and
+//! `L ≥ 12` in f32, where the recurrence is about as fast; [`Rotation::matrix`] is unchanged:
+//! it samples for `L ≤` [`MATRIX_SAMPLING_MAX_L`] `= 6` and recurs above
+//! ([`Rotation::matrix_zxzxz`] is available by name).
 
 mod ivanic;
 pub(crate) mod sampling;
 mod zaxis;
+pub(crate) mod zxzxz;
 
 use core::ops::Mul;
 
 use crate::generated::rotation as tables;
 use crate::{coeff_count, Direction, Error, Real, Sh};
 
+/// The smallest band limit from which [`Rotation::rotate`] and [`Rotation::rotate_channels`]
+/// use the ZXZXZ method in `f32`, up to [`ZXZXZ_TABLE_MAX_L`] (measured, see the module docs:
+/// at `L = 2` the sampling method is faster on x86-64). The same on targets without SIMD
+/// floats (Cortex-M, RISC-V), where `L = 2` is a tie in cycles (module docs).
+pub const ZXZXZ_MIN_L_F32: usize = 3;
+
+/// [`ZXZXZ_MIN_L_F32`] for `f64`.
+pub const ZXZXZ_MIN_L_F64: usize = 3;
+
+/// Which method the defaults use for band limit `L` in precision `T` (folds to a constant).
+#[derive(Clone, Copy, PartialEq)]
+enum Method {
+    Sampling,
+    Zxzxz,
+    Ivanic,
+}
+
+#[inline(always)]
+fn default_method<T: Real>(l: usize) -> Method {
+    let zx_min = if T::MANTISSA_DIGITS <= 24 {
+        ZXZXZ_MIN_L_F32
+    } else {
+        ZXZXZ_MIN_L_F64
+    };
+    if l >= zx_min && l <= ZXZXZ_TABLE_MAX_L {
+        Method::Zxzxz
+    } else if l <= sampling_max_l::<T>() {
+        Method::Sampling
+    } else {
+        Method::Ivanic
+    }
+}
+
 /// The largest band limit for which [`Rotation::rotate`] and [`Rotation::rotate_channels`]
-/// use the sampling method in `f32` (the measured crossover, see the module docs); above it
-/// the Ivanic–Ruedenberg recurrence is as fast or faster.
+/// would use the sampling method in `f32` rather than the recurrence (the measured crossover,
+/// see the module docs); the ZXZXZ method, faster still from [`ZXZXZ_MIN_L_F32`] on, takes
+/// precedence where it applies, so sampling is the default only below that.
 pub const SAMPLING_MAX_L_F32: usize = 16;
 
 /// [`SAMPLING_MAX_L_F32`] for `f64`, where the recurrence catches up sooner (measured: it is
@@ -122,6 +184,17 @@ pub const MATRIX_SAMPLING_MAX_L: usize = 6;
 
 /// The largest band with a stored sampling direction set.
 pub const SAMPLING_TABLE_MAX_L: usize = tables::MAX_TABLE_L;
+
+/// The largest band with a stored `X_l = D_l(R_x(90°))` for the ZXZXZ method.
+pub const ZXZXZ_TABLE_MAX_L: usize = zxzxz::MAX_ZX_L;
+
+/// The stored `X_l = D_l(R_x(90°))` of band `l`, dense and row-major (`(2l+1)²` entries, the
+/// zeros of its parity pattern included), written to `out`, for inspection and testing;
+/// `false` (and `out` untouched) for `l < 2`, above [`ZXZXZ_TABLE_MAX_L`] or if `out` has the
+/// wrong length. Calling this links every band's table of precision `T`.
+pub fn zxzxz_table<T: Real>(l: usize, out: &mut [T]) -> bool {
+    zxzxz::dense(l, out)
+}
 
 /// The number of entries of the block-diagonal rotation matrix of bands `0..=l`:
 /// `Σ_{k≤l} (2k+1)² = (l+1)(2l+1)(2l+3)/3`.
@@ -338,9 +411,11 @@ impl<T: Real> Rotation<T> {
         [e, f, d, h, i, g, b, c, a]
     }
 
-    /// Rotate `f`: the coefficients of `g(ω) = f(Rᵀω)`, by the faster method for this band
-    /// limit and precision (sampling for `L ≤` [`SAMPLING_MAX_L_F32`] in `f32`,
-    /// [`SAMPLING_MAX_L_F64`] in `f64`; Ivanic–Ruedenberg above).
+    /// Rotate `f`: the coefficients of `g(ω) = f(Rᵀω)`, by the fastest method measured for
+    /// this band limit and precision: ZXZXZ for [`ZXZXZ_MIN_L_F32`] (`f32`) or
+    /// [`ZXZXZ_MIN_L_F64`] (`f64`) `≤ L ≤` [`ZXZXZ_TABLE_MAX_L`], sampling below, the
+    /// Ivanic–Ruedenberg recurrence above (sampling up to [`SAMPLING_MAX_L_F32`] /
+    /// [`SAMPLING_MAX_L_F64`] where ZXZXZ does not apply).
     #[inline]
     pub fn rotate<const N: usize>(&self, f: &Sh<T, N>) -> Sh<T, N> {
         let [g] = self.rotate_channels(core::array::from_ref(f));
@@ -353,17 +428,18 @@ impl<T: Real> Rotation<T> {
         *f = self.rotate(f);
     }
 
-    /// Rotate `C` functions at once (RGB: `C = 3`), sharing the rotated directions and their
-    /// basis evaluations between channels.
+    /// Rotate `C` functions at once (RGB: `C = 3`), by the method [`Rotation::rotate`] uses,
+    /// sharing what does not depend on the coefficients (angles, directions, evaluations,
+    /// band matrices) between channels.
     #[inline]
     pub fn rotate_channels<const N: usize, const C: usize>(
         &self,
         f: &[Sh<T, N>; C],
     ) -> [Sh<T, N>; C] {
-        if Sh::<T, N>::L <= sampling_max_l::<T>() {
-            self.rotate_sampling(f)
-        } else {
-            self.rotate_ivanic(f)
+        match default_method::<T>(Sh::<T, N>::L) {
+            Method::Sampling => self.rotate_sampling(f),
+            Method::Zxzxz => self.rotate_zxzxz(f),
+            Method::Ivanic => self.rotate_ivanic(f),
         }
     }
 
@@ -398,6 +474,32 @@ impl<T: Real> Rotation<T> {
         f: &[Sh<T, N>; C],
     ) -> [Sh<T, N>; C] {
         self.rotate_by(f, false)
+    }
+
+    /// Rotate `C` functions by the ZXZXZ method, `D_l = Z(α) X_lᵀ Z(β) X_l Z(γ)` (bands above
+    /// [`ZXZXZ_TABLE_MAX_L`] by the recurrence).
+    pub fn rotate_zxzxz<const N: usize, const C: usize>(&self, f: &[Sh<T, N>; C]) -> [Sh<T, N>; C] {
+        if self.is_identity() {
+            return *f;
+        }
+        let lmax = Sh::<T, N>::L;
+        let mut g = [Sh::<T, N>::zero(); C];
+        self.low_bands(f, &mut g);
+        if lmax >= 2 {
+            let e = zxzxz::Euler::new(&self.m, lmax);
+            Self::for_each_zx_band(
+                lmax,
+                &mut zxzxz::Direct {
+                    e: &e,
+                    src: f,
+                    dst: &mut g,
+                },
+            );
+        }
+        if lmax > ZXZXZ_TABLE_MAX_L {
+            self.ivanic_bands(f, &mut g, ZXZXZ_TABLE_MAX_L + 1);
+        }
+        g
     }
 
     /// Both methods: bands 0 and 1 directly, then the stored bands by sampling (if `sampled`),
@@ -486,6 +588,28 @@ impl<T: Real> Rotation<T> {
     /// [`Rotation::matrix`] by the Ivanic–Ruedenberg recurrence.
     pub fn matrix_ivanic<const N: usize, const K: usize>(&self) -> ShRotation<T, N, K> {
         self.matrix_by(false)
+    }
+
+    /// [`Rotation::matrix`] by the ZXZXZ method: column `m` of `D_l` is `D_l e_m` (bands above
+    /// [`ZXZXZ_TABLE_MAX_L`] by the recurrence).
+    pub fn matrix_zxzxz<const N: usize, const K: usize>(&self) -> ShRotation<T, N, K> {
+        if self.is_identity() {
+            return ShRotation::identity();
+        }
+        let lmax = Sh::<T, N>::L;
+        let mut out = ShRotation::<T, N, K>::low_bands(self);
+        if lmax >= 2 {
+            let e = zxzxz::Euler::new(&self.m, lmax);
+            Self::for_each_zx_band(
+                lmax,
+                &mut zxzxz::Matrix {
+                    e: &e,
+                    blocks: &mut out.blocks,
+                },
+            );
+        }
+        out.ivanic_from(ZXZXZ_TABLE_MAX_L + 1);
+        out
     }
 
     #[inline(always)]
