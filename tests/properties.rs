@@ -507,9 +507,11 @@ proptest! {
             prop_assert!(max_diff(&two, &once) <= 2.0 * bar, "composition: {:e}", max_diff(&two, &once));
             let back = r1.inverse().rotate(&g);
             prop_assert!(max_diff(&back, f) <= 2.0 * bar, "inverse: {:e}", max_diff(&back, f));
-            // Both methods agree.
-            let (s, i) = (r1.rotate_sampling(core::array::from_ref(f))[0], r1.rotate_ivanic(core::array::from_ref(f))[0]);
-            prop_assert!(max_diff(&s, &i) <= 2.0 * bar, "methods: {:e}", max_diff(&s, &i));
+            // The three methods agree.
+            let one = core::array::from_ref(f);
+            let (s, i, z) = (r1.rotate_sampling(one)[0], r1.rotate_ivanic(one)[0], r1.rotate_zxzxz(one)[0]);
+            prop_assert!(max_diff(&s, &i) <= 2.0 * bar, "sampling vs recurrence: {:e}", max_diff(&s, &i));
+            prop_assert!(max_diff(&z, &i) <= 2.0 * bar, "zxzxz vs recurrence: {:e}", max_diff(&z, &i));
             Ok(())
         }
         go::<25>(&r1, &r2, &f4)?;
@@ -520,7 +522,7 @@ proptest! {
         go::<289>(&r1, &r2, &f16)?;
     }
 
-    /// f32: band energy within the budget at L = 8 (sampling) and by the recurrence, for f32
+    /// f32: band energy within the budget at L = 8 by every method, for f32
     /// quaternions (rounded from the f64 ones; |q|² − 1 ≤ 2ε, inside the constructor's 256ε);
     /// the absolute slack covers bands whose terms are subnormal.
     #[test]
@@ -528,7 +530,7 @@ proptest! {
         let r = Rotation::from_quaternion(q[0] as f32, q[1] as f32, q[2] as f32, q[3] as f32).unwrap();
         let f32v: Sh<f32, 81> = f.cast();
         let eps = f32::EPSILON as f64;
-        for g in [r.rotate(&f32v), r.rotate_ivanic(&[f32v])[0]] {
+        for g in [r.rotate(&f32v), r.rotate_sampling(&[f32v])[0], r.rotate_zxzxz(&[f32v])[0], r.rotate_ivanic(&[f32v])[0]] {
             for l in 0..=8 {
                 let (ef, eg) = ((f32v.band_energy(l) as f64).sqrt(), (g.band_energy(l) as f64).sqrt());
                 prop_assert!((ef - eg).abs() <= rot_budget(l, eps) * ef + 1e-37, "band {l}: {ef} -> {eg}");

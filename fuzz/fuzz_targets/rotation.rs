@@ -78,6 +78,7 @@ fn check_rotate<T: Real, const N: usize, const K: usize>(r: &Rotation<T>, a: &[T
         r.rotate(&f),
         r.rotate_sampling(core::array::from_ref(&f))[0],
         r.rotate_ivanic(core::array::from_ref(&f))[0],
+        r.rotate_zxzxz(core::array::from_ref(&f))[0],
         r.matrix::<N, K>().apply(&f),
     ];
     for (k, g) in outs.iter().enumerate() {
