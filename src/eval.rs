@@ -3,18 +3,10 @@
 use crate::generated::eval as unrolled;
 use crate::{recurrence, Direction, Real, Sh};
 
-/// Whether the target has 4-lane `f32` vectors (SSE2, NEON, WebAssembly SIMD).
-const SIMD_F32X4: bool = cfg!(any(
-    target_feature = "sse2",
-    target_feature = "neon",
-    target_feature = "simd128"
-));
-
 /// Write every `Y_lm(d)`, `l ≤ L`, into `out` (`N = (L+1)²`, index `l(l+1)+m`).
 ///
 /// Cartesian and trigonometry-free: `Y_l^{±m}(d) = Q̄_l^m(z)·(Re, Im)(x + i y)^m` with the fully
-/// normalised recurrence of the crate docs. `L ≤ 8` (`L ≤ 4` in `f32` on targets with 4-lane
-/// vectors) runs generated straight-line code, each polynomial written homogeneously in `z²`
+/// normalised recurrence of the crate docs. `L ≤ 8` runs generated straight-line code, each polynomial written homogeneously in `z²`
 /// and `ρ² = x² + y²` (no cancellation near the poles, and a rounding of `|d|` only scales
 /// `Y_lm` by `(1+δ)^l`); larger `L` run the recurrence as a loop over a table computed at
 /// compile time for that `L`, each band one vector step over `m`. Values at the poles are exact zeros for every `m ≠ 0`.
@@ -29,14 +21,6 @@ pub fn basis_into<T: Real, const N: usize>(d: Direction<T>, out: &mut [T; N]) {
     macro_rules! unrolled {
         ($($l:literal => $f:ident),*) => {
             match N {
-                // `f32` from `L = 5` on targets with 4-lane `f32` vectors: the banded
-                // recurrence, faster than the unrolled code there (≈ 310 against ≈ 650
-                // instructions at `L = 8` on x86-64) and within the same bounds. Without such
-                // vectors (the Cortex-M4F) the unrolled code stays: there every lane is an
-                // instruction, and the banded chunks compute up to 3 unused lanes per band.
-                n if SIMD_F32X4 && core::mem::size_of::<T>() == 4 && n >= 36 => {
-                    recurrence::basis(x, y, z, out)
-                }
                 $( n if n == ($l + 1) * ($l + 1) => {
                     if let Ok(o) = <&mut [T; ($l + 1) * ($l + 1)]>::try_from(&mut out[..]) {
                         unrolled::$f(x, y, z, o);
