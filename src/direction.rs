@@ -84,9 +84,8 @@ impl<T: Real> Direction<T> {
     /// This is the fast path for data that is unit by construction (normals from a mesh,
     /// rotated unit vectors). Passing a non-unit vector is not undefined behaviour and never
     /// panics, but the results are then those of the evaluation polynomials at that point: for
-    /// `L ≤ 8` (homogeneous forms; in `f32` on SIMD targets only `L ≤ 4`) `Y_lm` scales like
-    /// `|v|^l` and overflows to ±inf once that does; the recurrence used above is not
-    /// homogeneous and the values are not a rescaling.
+    /// `L ≤ 8` (homogeneous forms) `Y_lm` scales like `|v|^l` and overflows to ±inf once that
+    /// does; the recurrence used above is not homogeneous and the values are not a rescaling.
     /// A NaN or infinite component gives NaN or ±inf in every value that depends on it (not in
     /// `Y_00`, a constant, nor — where the recurrence runs — in the `Y_l0`, which depend on `z`
     /// only).
