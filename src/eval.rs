@@ -6,10 +6,13 @@ use crate::{recurrence, Direction, Real, Sh};
 /// Write every `Y_lm(d)`, `l ≤ L`, into `out` (`N = (L+1)²`, index `l(l+1)+m`).
 ///
 /// Cartesian and trigonometry-free: `Y_l^{±m}(d) = Q̄_l^m(z)·(Re, Im)(x + i y)^m` with the fully
-/// normalised recurrence of the crate docs. `L ≤ 8` runs generated straight-line code, each polynomial written homogeneously in `z²`
-/// and `ρ² = x² + y²` (no cancellation near the poles, and a rounding of `|d|` only scales
-/// `Y_lm` by `(1+δ)^l`); larger `L` run the recurrence as a loop over a table computed at
-/// compile time for that `L`, each band one vector step over `m`. Values at the poles are exact zeros for every `m ≠ 0`.
+/// normalised recurrence of the crate docs. `L ≤ 8` is homogeneous: generated straight-line
+/// code, each polynomial written homogeneously in `z²` and `ρ² = x² + y²` (no cancellation
+/// near the poles, and a rounding of `|d|` only scales `Y_lm` by `(1+δ)^l`) — in `f32` on
+/// targets with 4-lane vectors, from `L = 5` the same polynomials by the banded recurrence
+/// below with its `Q̄_{l−2}` term carried on `x² + y² + z²`; larger `L` run the recurrence as
+/// a loop over a table computed at compile time for that `L`, each band one vector step over
+/// `m`. Values at the poles are exact zeros for every `m ≠ 0`.
 ///
 /// Accuracy (tested against an independent 60-digit reference at the exact input): at most
 /// `ε·(l+1)²·√((2l+1)/4π)` per band for every supported `l`, and in absolute terms ≤ 2e-13 in
@@ -29,6 +32,16 @@ pub fn basis_into<T: Real, const N: usize>(d: Direction<T>, out: &mut [T; N]) {
                 _ => recurrence::basis(x, y, z, out),
             }
         };
+    }
+    // `f32`, `5 ≤ L ≤ 8`, on targets with 4-lane `f32` vectors: the banded recurrence with
+    // the `Q̄_{l−2}` term carried on `x² + y² + z²` (homogeneous like the generated code, see
+    // `recurrence::basis_homogeneous`): 270 against 645 instructions at `L = 8` on x86-64,
+    // 2.5× the floor against 5.8×; f32 error 1.5e-6 at `L = 8` against 8.4e-7, within the
+    // per-band bound. At `L ≤ 4` it is no faster and misses the 4e-7 bar (5.3e-7 at `L = 4`).
+    // Without such vectors (the Cortex-M4F) every lane is an instruction and the chunks compute
+    // up to 3 unused lanes per band, so the generated code stays there, and for `f64`.
+    if crate::real::SIMD_FLOATS && core::mem::size_of::<T>() == 4 && (36..=81).contains(&N) {
+        return recurrence::basis_homogeneous(x, y, z, out);
     }
     unrolled!(0 => basis_l0, 1 => basis_l1, 2 => basis_l2, 3 => basis_l3, 4 => basis_l4,
               5 => basis_l5, 6 => basis_l6, 7 => basis_l7, 8 => basis_l8);

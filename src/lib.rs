@@ -79,7 +79,9 @@
 //! three-term recurrence whose factors are square roots of small integer ratios (no
 //! factorials, so nothing overflows or loses precision at high `l`); see [`basis_into`].
 //! Band limits up to 8 run generated straight-line code (`src/generated/eval.rs`, produced by
-//! `codegen/`), higher ones a loop over a table computed at compile time for that `L` only.
+//! `codegen/`; in `f32` at `5 ≤ L ≤ 8` on SIMD targets the banded recurrence computes the same
+//! homogeneous polynomials), higher ones a loop over a table computed at compile time for that
+//! `L` only.
 //!
 //! ## Precision and math backends
 //!

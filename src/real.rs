@@ -226,6 +226,15 @@ impl_real!(f32, crate::DefaultMath, u32, 24, 64, 127, -126, first);
 #[cfg(feature = "libm")]
 impl_real!(f64, crate::Libm, u64, 53, 64, 1023, -1022, second);
 
+/// Whether the target has 128-bit SIMD floats (SSE2, NEON, WebAssembly SIMD): 4 `f32` lanes per
+/// register. Kernels that compute whole 4-lane chunks (and discard unused lanes) choose their
+/// form by it; without SIMD (Cortex-M, RISC-V) every lane is an instruction.
+pub(crate) const SIMD_FLOATS: bool = cfg!(any(
+    target_feature = "sse2",
+    target_feature = "neon",
+    target_feature = "simd128"
+));
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -225,43 +225,52 @@ const fn column3<const N: usize>(t: &[[f64; 3]; N], c: usize) -> [f64; N] {
 /// the chain `w^m = w·w^{m−1}`, `w = x + i y`, then chunk by chunk as the previous chunk times
 /// `w⁴`. The same `Q̄` bits as [`basis_lanes`]; `(C_m, S_m)` round differently along the `w⁴`
 /// steps, so the values agree within the per-band bound of the crate docs, not bit for bit.
-/// (Carrying `x² + y² + z²` on the `Q̄_{l−2}` term would make every `Y_lm` homogeneous of
-/// degree `l`, like the unrolled code, but costs accuracy at directions whose `|d|²` is off 1
-/// by a few ulp: the stored sampling inverse of `L = 15` no longer inverts to 1e-14 in `f64`.)
+/// (Carrying `x² + y² + z²` on the `Q̄_{l−2}` term makes every `Y_lm` homogeneous of degree
+/// `l`, like the unrolled code — [`basis_homogeneous`] does, for `f32` at `5 ≤ L ≤ 8` — but
+/// above `L = 8` costs accuracy at directions whose `|d|²` is off 1 by a few ulp: the stored
+/// sampling inverse of `L = 15` no longer inverts to 1e-14 in `f64`.)
 ///
 /// The two previous rows live in a scratch of `2·⌈(L+1)/4⌉` chunks of 4, each chunk
 /// `m = 4j .. 4j+4` always loaded and stored as one vector at the same address, so every
 /// reload of a row is forwarded from the store that wrote it (a reload straddling two stores
 /// waits for both to reach the cache, ≈ 15 cycles, on every chain). A chunk of products
 /// `Q̄_l^m S_m`, lane-reversed, is a run of 4 coefficients ending at `index(l, −4j)`, one of
-/// `Q̄_l^m C_m` a run of 4 from `index(l, 4j)`; the last chunk of a band (`l mod 4 + 1`
-/// columns) is stored partially, so no store spills into a neighbouring band. The bands run
-/// four per loop step so that the slot of each row and the width of its partial chunk are
-/// constants. `O(N)` multiply-adds, no division, no square root. Values at the poles are
-/// exact zeros for every `m ≠ 0`.
+/// `Q̄_l^m C_m` a run of 4 from `index(l, 4j)`. Every store is a whole chunk of 4: the last
+/// chunk of a band (`l mod 4 + 1` started columns) is stored first for its `−m` run, shifted
+/// to the band's first slot, so its lanes past the started columns land on slots of the band
+/// that its later stores overwrite; its `+m` run spills past the band into the next band's
+/// first slots, which that band's (later) stores overwrite; only the last band's `+m` tail is
+/// stored partially, after the loop. (Partial stores of 1–3 lanes cost a shuffle or a detour
+/// through the integer registers each.) `d` enters with the `Q̄_{l−2}` term, so the
+/// band-to-band dependency chain is one multiply and one subtraction. The bands run four per
+/// loop step so that the slot of each row and the width of its last chunk are constants.
+/// `O(N)` multiply-adds, no division, no square root. Values at the poles are exact zeros for
+/// every `m ≠ 0`.
 ///
-/// Measured (x86-64 baseline SSE2, `f32`, one direction, callgrind): ≈ 1 500 instructions at
-/// `L = 16` (the blocks of 4 columns run down `l` with their rows in registers that this
-/// replaces: ≈ 2 750), ≈ 1 040 at `L = 12`, ≈ 310 at `L = 8` (the unrolled code: ≈ 650).
-/// Slower: forming all `(C_m, S_m)` chunks before the bands (the optimiser regroups their
-/// stores across chunks, so the reloads straddle two stores), the serial scalar chain for
-/// every `m` (≈ 90 more instructions at `L = 16`), and storing the `+m` runs whole, letting
-/// the last lanes spill into the next band (+ ≈ 600 instructions at `L = 16`: the optimiser
-/// then keeps fewer loop values in registers). Earlier, for the column blocks: band-major
-/// order over the blocks with their rows in memory (≈ 1.25× slower, store-forwarding stalls),
-/// 8-wide blocks, four blocks side by side (spills).
+/// Measured (x86-64 baseline SSE2, `f32`, one direction, criterion against the floor of the
+/// same run, medians of 5 runs alternating with the previous version): `L = 16` 3.2× the floor
+/// (with partial stores and `+ d` on the chain: 3.9×; callgrind 1 526 against 1 496
+/// instructions), `L = 8` with `HOM` 2.5× (270 instructions; the generated code: 5.8×, 645).
+/// Slower: forming all `(C_m, S_m)` chunks before the
+/// bands (the optimiser regroups their stores across chunks, so the reloads straddle two
+/// stores), the serial scalar chain for every `m` (≈ 90 more instructions at `L = 16`).
+/// Earlier, for the column blocks: band-major order over the blocks with their rows in memory
+/// (≈ 1.25× slower, store-forwarding stalls), 8-wide blocks, four blocks side by side
+/// (spills).
 ///
 /// Panic-free by construction: every table read and output write goes through `get` /
 /// `get_mut` / `first_chunk` (the optimiser cannot prove the quadratic indices `l(l+1) ± m`
 /// below `N`, so plain indexing would leave a bounds-check panic in the binary;
 /// examples/nopanic proves at link time that none is left). Every index is in range, so the
 /// `None` arms are never taken.
-#[inline]
+///
+/// Never inlined, for the reason given at [`basis_homogeneous`].
+#[inline(never)]
 pub(crate) fn basis<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
     macro_rules! by_chunks {
         ($($c:literal)*) => {
             match const { N.isqrt().div_ceil(4) } {
-                $( $c if Banded::<N>::FITS => basis_banded::<T, N, $c>(x, y, z, out), )*
+                $( $c if Banded::<N>::FITS => basis_banded::<T, N, $c, false>(x, y, z, out), )*
                 _ => basis_lanes::<T, N, 1>([x], [y], [z], |i, [v]| {
                     if let Some(o) = out.get_mut(i) {
                         *o = v;
@@ -271,6 +280,31 @@ pub(crate) fn basis<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N])
         };
     }
     by_chunks!(2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17);
+}
+
+/// [`basis`] with the `Q̄_{l−2}` term carried on `w = z² + (x² + y²)`, for `5 ≤ L ≤ 8`:
+/// `Q̄_l^m = A_lm z Q̄_{l−1}^m − B_lm w Q̄_{l−2}^m + D_lm`. Each `Q̄_l^m` is then the
+/// homogeneous polynomial of degree `l − m` in `(z, ρ)` that the generated code evaluates (the
+/// same polynomial, by the recurrence instead of in powers of `z²` and `ρ²`), so every `Y_lm`
+/// is homogeneous of degree `l` in `(x, y, z)` and a direction off the sphere by `1+δ` scales
+/// band `l` by `(1+δ)^l` only. Bands 0 and 1 are then rewritten by the generated code's
+/// `basis_l1`, `Y_00` and `√(3/4π)·(y, z, x)`: the recurrence's zero lanes would carry a NaN or an
+/// infinity of any component into them (`0·NaN`), and `Y_00` is a constant and each `Y_1m`
+/// depends on one component only. Other `N` run [`basis`].
+///
+/// Never inlined, so that [`basis_into`](crate::basis_into) stays small enough to be inlined
+/// and passes the components in registers (not inlined, it takes the `Direction` through
+/// memory, and the kernel's vector reloads of it stall on store forwarding).
+#[inline(never)]
+pub(crate) fn basis_homogeneous<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
+    match const { N.isqrt().div_ceil(4) } {
+        2 if Banded::<N>::FITS => basis_banded::<T, N, 2, true>(x, y, z, out),
+        3 if Banded::<N>::FITS => basis_banded::<T, N, 3, true>(x, y, z, out),
+        _ => return basis(x, y, z, out),
+    }
+    if let Some(o) = out.first_chunk_mut::<4>() {
+        crate::generated::eval::basis_l1(x, y, z, o);
+    }
 }
 
 /// The two previous rows of [`basis_banded`] (slot `l mod 2` holds row `l`) and the chunks of
@@ -284,17 +318,6 @@ struct Rows<T, const C: usize> {
 fn put<T: Copy, const K: usize>(out: &mut [T], at: usize, v: [T; K]) {
     if let Some(o) = out.get_mut(at..).and_then(|o| o.first_chunk_mut::<K>()) {
         *o = v;
-    }
-}
-
-/// Lanes `lo ..` of `v` into `out[at ..]` (one partial store).
-#[inline(always)]
-fn store_tail<T: Copy>(out: &mut [T], at: usize, v: [T; 4], lo: usize) {
-    match lo {
-        0 => put(out, at, v),
-        1 => put(out, at, [v[1], v[2], v[3]]),
-        2 => put(out, at, [v[2], v[3]]),
-        _ => put(out, at, [v[3]]),
     }
 }
 
@@ -318,6 +341,7 @@ impl<T: Real, const C: usize> Rows<T, C> {
         l: usize,
         off: usize,
         z: T,
+        w: T,
         t: [&[T; N]; 3],
         out: &mut [T; N],
     ) {
@@ -329,32 +353,13 @@ impl<T: Real, const C: usize> Rows<T, C> {
         // `m = 4j .. 4j+4` in step with the rows. They share `band[l]`, so the `−m` runs go
         // first (their lane `m = 0` holds `Q̄_l^0 S_0 = 0`), the `+m` runs second, from the rows
         // reloaded (each chunk at the address it was stored at, so forwarded).
-        let Some(band) = out.get_mut(l * l..(l + 1) * (l + 1)) else {
-            return;
-        };
-        let (Some(ta), Some(tb)) = (t[0].get(off..off + 4 * last), t[1].get(off..off + 4 * last))
-        else {
-            return;
-        };
-        let (Some(neg), Some(q2l), Some(q1l), Some(cl), Some(sl)) = (
-            band.get_mut(..=l),
+        let (Some(q2l), Some(q1l), Some(sl)) = (
             cur.get(last).copied(),
-            prev.get(last),
-            self.c.get(last),
-            self.s.get(last),
+            prev.get(last).copied(),
+            self.s.get(last).copied(),
         ) else {
             return;
         };
-        let chunks = ta
-            .chunks_exact(4)
-            .zip(tb.chunks_exact(4))
-            .zip(cur.iter_mut().zip(prev))
-            .zip(self.s.iter().zip(neg.rchunks_exact_mut(4)));
-        for (((a, b), (q2, q1)), (s, no)) in chunks {
-            let q: [T; 4] = lanes(|k| a[k] * z * q1[k] - b[k] * q2[k]);
-            *q2 = q;
-            no.copy_from_slice(&lanes::<T, 4, _>(|k| q[3 - k] * s[3 - k]));
-        }
         // The chunk holding the diagonal `m = l`: its `R + 1` started columns only.
         let load = |t: &[T; N]| -> [T; 4] {
             match t.get(off + 4 * last..).and_then(|r| r.first_chunk::<4>()) {
@@ -363,8 +368,35 @@ impl<T: Real, const C: usize> Rows<T, C> {
             }
         };
         let (a, b, d) = (load(t[0]), load(t[1]), load(t[2]));
-        let q: [T; 4] = lanes(|k| a[k] * z * q1l[k] - b[k] * q2l[k] + d[k]);
-        store_tail(neg, 0, lanes(|k| q[3 - k] * sl[3 - k]), 3 - R);
+        // `d` joins the `Q̄_{l−2}` term, off the band-to-band dependency chain (`Q̄_{l−1}` →
+        // multiply → subtract): the same values, since `d ≠ 0` only where `a = b = 0`.
+        let q: [T; 4] = lanes(|k| a[k] * z * q1l[k] - (b[k] * w * q2l[k] - d[k]));
+        // Its `−m` run: the started columns `m = 4·last ..= l`, reversed, from the band's
+        // first slot, as one whole store before the band's other stores, so the lanes past
+        // them land on slots of this band that later stores overwrite (the next chunk's `−m`
+        // run, or the `+m` runs).
+        let p: [T; 4] = lanes(|k| q[k] * sl[k]);
+        put(out, l * l, lanes::<T, 4, _>(|i| p[R.saturating_sub(i)]));
+        let Some(band) = out.get_mut(l * l..(l + 1) * (l + 1)) else {
+            return;
+        };
+        let (Some(ta), Some(tb)) = (t[0].get(off..off + 4 * last), t[1].get(off..off + 4 * last))
+        else {
+            return;
+        };
+        let (Some(neg), Some(cl)) = (band.get_mut(..=l), self.c.get(last)) else {
+            return;
+        };
+        let chunks = ta
+            .chunks_exact(4)
+            .zip(tb.chunks_exact(4))
+            .zip(cur.iter_mut().zip(prev))
+            .zip(self.s.iter().zip(neg.rchunks_exact_mut(4)));
+        for (((a, b), (q2, q1)), (s, no)) in chunks {
+            let q: [T; 4] = lanes(|k| a[k] * z * q1[k] - b[k] * w * q2[k]);
+            *q2 = q;
+            no.copy_from_slice(&lanes::<T, 4, _>(|k| q[3 - k] * s[3 - k]));
+        }
         if let Some(q2) = cur.get_mut(last) {
             *q2 = q;
         }
@@ -379,13 +411,27 @@ impl<T: Real, const C: usize> Rows<T, C> {
         {
             po.copy_from_slice(&lanes::<T, 4, _>(|k| q[k] * c[k]));
         }
-        store_head(pos, 4 * last, lanes(|k| q[k] * cl[k]), R);
+        // The last `+m` run whole: the lanes past the band land on the next band's first
+        // slots, which its own (later) stores overwrite. The last band has no 4 slots left
+        // there (unless `R = 3`): [`basis_banded`] stores its tail after the loop.
+        put(
+            out,
+            l * l + l + 4 * last,
+            lanes::<T, 4, _>(|k| q[k] * cl[k]),
+        );
     }
 }
 
 /// [`basis`] with `C = ⌈(L+1)/4⌉` chunks per row.
 #[inline(always)]
-fn basis_banded<T: Real, const N: usize, const C: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
+pub(crate) fn basis_banded<T: Real, const N: usize, const C: usize, const HOM: bool>(
+    x: T,
+    y: T,
+    z: T,
+    out: &mut [T; N],
+) {
+    // `w = 1` without `HOM`: `(b·1)·q = b·q` exactly, and the multiplication folds away.
+    let w = if HOM { z * z + (x * x + y * y) } else { T::ONE };
     let t = [
         T::pick(const { &Banded::<N>::A_F32 }, const { &Banded::<N>::A_F64 }),
         T::pick(const { &Banded::<N>::B_F32 }, const { &Banded::<N>::B_F64 }),
@@ -402,12 +448,11 @@ fn basis_banded<T: Real, const N: usize, const C: usize>(x: T, y: T, z: T, out: 
     // four serial scalar ones), each formed at the first band that needs it and stored once as
     // a vector (so its reloads are forwarded; formed all up front, the optimiser regroups the
     // stores across chunks and the reloads straddle them).
-    let (mut c, mut s) = (T::ONE, T::ZERO);
-    let (mut cv, mut sv) = ([T::ONE; 4], [T::ZERO; 4]);
-    for k in 1..4 {
-        (c, s) = (x * c - y * s, x * s + y * c);
-        (cv[k], sv[k]) = (c, s);
-    }
+    // `w^1 = x + i y` and `w^2` written out (the chain from `w^0 = 1` gives the same values,
+    // up to the sign of a zero, with four multiplications by 0 and 1 more).
+    let (c2, s2) = (x * x - y * y, x * y + y * x);
+    let (c, s) = (x * c2 - y * s2, x * s2 + y * c2);
+    let (mut cv, mut sv) = ([T::ONE, x, c2, c], [T::ZERO, y, s2, s]);
     let (c4, s4) = (x * c - y * s, x * s + y * c);
     let lmax = N.isqrt() - 1;
     let (mut l, mut off) = (0, 0);
@@ -419,24 +464,34 @@ fn basis_banded<T: Real, const N: usize, const C: usize>(x: T, y: T, z: T, out: 
             lanes(|k| cv[k] * c4 - sv[k] * s4),
             lanes(|k| sv[k] * c4 + cv[k] * s4),
         );
-        r.band::<N, 0>(l, off, z, t, out);
+        r.band::<N, 0>(l, off, z, w, t, out);
         off += 4 * (l / 4 + 1);
         if l + 1 > lmax {
             break;
         }
-        r.band::<N, 1>(l + 1, off, z, t, out);
+        r.band::<N, 1>(l + 1, off, z, w, t, out);
         off += 4 * (l / 4 + 1);
         if l + 2 > lmax {
             break;
         }
-        r.band::<N, 2>(l + 2, off, z, t, out);
+        r.band::<N, 2>(l + 2, off, z, w, t, out);
         off += 4 * (l / 4 + 1);
         if l + 3 > lmax {
             break;
         }
-        r.band::<N, 3>(l + 3, off, z, t, out);
+        r.band::<N, 3>(l + 3, off, z, w, t, out);
         off += 4 * (l / 4 + 1);
         l += 4;
+    }
+    {
+        // The `+m` tail of the last band, which `Rows::band` could not store whole.
+        let (last, hi) = (lmax / 4, lmax % 4);
+        let (Some(q), Some(c)) = (r.q[lmax % 2].get(last), r.c.get(last)) else {
+            return;
+        };
+        if let Some(pos) = out.get_mut(lmax * lmax + lmax..) {
+            store_head(pos, 4 * last, lanes(|k| q[k] * c[k]), hi);
+        }
     }
 }
 

@@ -289,6 +289,14 @@ fn unchecked_non_unit_vectors_scale_like_the_polynomials() {
         y[6].is_nan(),
         "Y_20 = c(2z² − x² − y²) (homogeneous form) is NaN"
     );
+    // The same for bands 0 and 1 where the homogeneous banded recurrence runs (f32, L = 5…8 on
+    // SIMD targets), whose zero lanes would otherwise carry the NaN into them.
+    let y = Sh::<f32, { coeff_count(6) }>::basis(Direction::new_unchecked(f32::NAN, 0.0, 1.0));
+    assert_eq!(y[0], (0.25 / PI).sqrt() as f32, "L = 6: Y_00 is a constant");
+    assert!(
+        y[3].is_nan() && y[2] == c1 && y[1] == 0.0,
+        "L = 6: Y_11 = c·x is NaN, Y_10 = c·z and Y_1,-1 = c·y are not: {y:?}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
