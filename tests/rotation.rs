@@ -141,20 +141,24 @@ fn check_against_reference<const N: usize, const K: usize>(r: &Rotation<f64>, to
             "l={l}: sampling {es:e}, IR {ei:e}, ZXZXZ {ez:e}"
         );
     }
-    // The one-vector ZXZXZ path (not the matrix) against the reference blocks, on the
-    // coefficient vector e_m of every column at once: a random f, ‖f‖ ≤ √N, tol·‖f‖.
+    // The one-vector paths (not the matrices: sampling's band 2 is its own kernel there) of
+    // ZXZXZ and sampling against the reference blocks: a random f, ‖f‖ ≤ √N, tol·‖f‖.
     let mut rng = Rng::new(N as u64);
     let f = random_sh::<N>(&mut rng);
-    let g = r.rotate_zxzxz(&[f])[0];
-    for (l, d) in reference.iter().enumerate() {
-        let (o, w) = (l * l, 2 * l + 1);
-        for a in 0..w {
-            let want: f64 = (0..w).map(|b| d[a * w + b] * f[o + b]).sum();
-            assert!(
-                (g[o + a] - want).abs() <= tol * f.norm(),
-                "l={l} vector: {:e}",
-                (g[o + a] - want).abs()
-            );
+    for (name, g) in [
+        ("ZXZXZ", r.rotate_zxzxz(&[f])[0]),
+        ("sampling", r.rotate_sampling(&[f])[0]),
+    ] {
+        for (l, d) in reference.iter().enumerate() {
+            let (o, w) = (l * l, 2 * l + 1);
+            for a in 0..w {
+                let want: f64 = (0..w).map(|b| d[a * w + b] * f[o + b]).sum();
+                assert!(
+                    (g[o + a] - want).abs() <= tol * f.norm(),
+                    "l={l} {name} vector: {:e}",
+                    (g[o + a] - want).abs()
+                );
+            }
         }
     }
 }

@@ -34,9 +34,11 @@ use crate::dd::Dd;
 /// of the rotation matrix). Above it the crate uses the Ivanic–Ruedenberg recurrence.
 pub const MAX_TABLE_L: usize = 16;
 
-/// `(l, seed)`: the starting set that gave the best `κ₂` in the multi-start search.
+/// `(l, seed)`: the starting set that gave the best `κ₂` in the multi-start search. Band 2
+/// is the exception: it stores the fixed [`axis_set`] (seed 0, unused), whose structure the
+/// crate's band-2 kernel exploits; the optimised set reached 1.5485.
 pub const SEEDS: [(usize, u64); MAX_TABLE_L - 1] = [
-    (2, 19),  // kappa 1.5485
+    (2, 0),   // the axis set, kappa 2.7365
     (3, 20),  // kappa 1.6866
     (4, 3),   // kappa 2.0244
     (5, 24),  // kappa 2.2293
@@ -340,6 +342,32 @@ pub fn optimise_nested(lmax: usize, seed: u64) -> Vec<[f64; 3]> {
         descend(&bands, &mut p, Some(e), 150);
     }
     p
+}
+
+/// Band 2's stored set: `x̂, ẑ, (x̂+ŷ)/√2, (x̂+ẑ)/√2, (ŷ+ẑ)/√2` (Filament's, after Hable
+/// 2014; `κ₂ ≈ 2.74`, within the bound of 4). Less well conditioned than an optimised
+/// set, but `Rᵀp_i` are rows of `R` and sums of two, the band-2 values there are the quadratic
+/// forms `r_jᵀ P r_k` of those rows, and `A⁻¹` is sparse with entries `±1/2`, `1` and `√3/2`
+/// (in units of the band's normalisation): the crate rotates band 2 by two 3×3 products
+/// (`src/rotation/sampling.rs`, `band2`), half the work of a general set.
+pub fn axis_set() -> Vec<[f64; 3]> {
+    let n = std::f64::consts::FRAC_1_SQRT_2;
+    vec![
+        [1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [n, n, 0.0],
+        [n, 0.0, n],
+        [0.0, n, n],
+    ]
+}
+
+/// The stored set of band `l`: [`axis_set`] for band 2, else [`optimise`]`(l, seed)`.
+pub fn stored_set(l: usize, seed: u64) -> Vec<[f64; 3]> {
+    if l == 2 {
+        axis_set()
+    } else {
+        optimise(l, seed)
+    }
 }
 
 /// The optimised set of `2l+1` directions for band `l` from a seed.
@@ -657,7 +685,7 @@ pub fn source() -> String {
     let mut kappas = vec![1.0, 1.0];
     let mut body = String::new();
     for &(l, seed) in &SEEDS {
-        let p = optimise(l, seed);
+        let p = stored_set(l, seed);
         let kappa = condition(l, &p);
         kappas.push(kappa);
         let inv: Vec<f64> = inverse_dd(l, &p).iter().map(|v| v.f64()).collect();
@@ -666,8 +694,13 @@ pub fn source() -> String {
         let soa: Vec<f64> = (0..3).flat_map(|a| p.iter().map(move |d| d[a])).collect();
         let invt: Vec<f64> = (0..n * n).map(|k| inv[(k % n) * n + k / n]).collect();
         for ty in ["f64", "f32"] {
+            let origin = if l == 2 {
+                "the axis set".to_string()
+            } else {
+                format!("seed {seed}")
+            };
             let doc = format!(
-                "/// Band {l}: {n} directions `(x, y, z)` (κ₂(A) = {kappa:.4}, seed {seed}), {ty}."
+                "/// Band {l}: {n} directions `(x, y, z)` (κ₂(A) = {kappa:.4}, {origin}), {ty}."
             );
             array(
                 &mut body,
@@ -729,9 +762,9 @@ pub fn source() -> String {
     };
     s.push_str(
         "\n/// Run `k.band` for every stored band `2..=min(lmax, MAX_TABLE_L)`, in order, with the\n\
-         /// band's evaluation, directions by component and `A⁻¹` transposed. With a constant\n\
+         /// rotation matrix, the band's evaluation, directions by component and `A⁻¹` transposed. With a constant\n\
          /// `lmax` the untaken branches fold away, and with them their tables.\n\
-         #[inline(always)]\npub(crate) fn for_each_band<T: Real, K: Band<T>>(lmax: usize, k: &mut K) {\n",
+         #[inline(always)]\npub(crate) fn for_each_band<T: Real, K: Band<T>>(lmax: usize, r: &[[T; 3]; 3], k: &mut K) {\n",
     );
     for &(l, _) in &SEEDS {
         let n = 2 * l + 1;
@@ -742,7 +775,7 @@ pub fn source() -> String {
         };
         writeln!(
             s,
-            "    if lmax >= {l} {{\n        k.band::<{l}, {n}, {{ lanes({n}) }}, {}, {}, {e}>({});\n    }}",
+            "    if lmax >= {l} {{\n        k.band::<{l}, {n}, {{ lanes({n}) }}, {}, {}, {e}>(r, {});\n    }}",
             3 * n,
             n * n,
             pick(l, "DIRT", "AINVT")

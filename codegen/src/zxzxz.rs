@@ -221,7 +221,7 @@ pub fn source() -> String {
          //! by block, row-major; one `static` per band and precision, so that a binary links only\n\
          //! the bands and precision it uses.\n\
          #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]\n\n\
-         use crate::rotation::zxzxz::{Split, XBand, XMat};\n\
+         use crate::rotation::zxzxz::{Euler, Split, XBand, XMat};\n\
          use crate::Real;\n\n",
     );
     writeln!(
@@ -249,14 +249,14 @@ pub fn source() -> String {
     }
     s.push_str(
         "\n/// Run `k.band` for every stored band `2..=min(lmax, MAX_ZX_L)`, in order, with the\n\
-         /// band's products `XL`. With a constant `lmax` the untaken branches fold away, and with\n\
+         /// rotation's angles and the band's products `XL`. With a constant `lmax` the untaken branches fold away, and with\n\
          /// them their tables.\n\
-         #[inline(always)]\npub(crate) fn for_each_band<T: Real, K: XBand<T>>(lmax: usize, k: &mut K) {\n",
+         #[inline(always)]\npub(crate) fn for_each_band<T: Real, K: XBand<T>>(lmax: usize, e: &Euler<T>, k: &mut K) {\n",
     );
     for l in 2..=MAX_ZX_L {
         writeln!(
             s,
-            "    if lmax >= {l} {{\n        k.band::<{l}, {}, X{l}>();\n    }}",
+            "    if lmax >= {l} {{\n        k.band::<{l}, {}, X{l}>(e);\n    }}",
             2 * l + 1
         )
         .unwrap();

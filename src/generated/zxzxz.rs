@@ -6,7 +6,7 @@
 //! the bands and precision it uses.
 #![allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
 
-use crate::rotation::zxzxz::{Split, XBand, XMat};
+use crate::rotation::zxzxz::{Euler, Split, XBand, XMat};
 use crate::Real;
 
 /// The largest band with a stored `X_l`.
@@ -530,54 +530,54 @@ static XP_16_F32: [f32; 273] = [
 ];
 
 /// Run `k.band` for every stored band `2..=min(lmax, MAX_ZX_L)`, in order, with the
-/// band's products `XL`. With a constant `lmax` the untaken branches fold away, and with
+/// rotation's angles and the band's products `XL`. With a constant `lmax` the untaken branches fold away, and with
 /// them their tables.
 #[inline(always)]
-pub(crate) fn for_each_band<T: Real, K: XBand<T>>(lmax: usize, k: &mut K) {
+pub(crate) fn for_each_band<T: Real, K: XBand<T>>(lmax: usize, e: &Euler<T>, k: &mut K) {
     if lmax >= 2 {
-        k.band::<2, 5, X2>();
+        k.band::<2, 5, X2>(e);
     }
     if lmax >= 3 {
-        k.band::<3, 7, X3>();
+        k.band::<3, 7, X3>(e);
     }
     if lmax >= 4 {
-        k.band::<4, 9, X4>();
+        k.band::<4, 9, X4>(e);
     }
     if lmax >= 5 {
-        k.band::<5, 11, X5>();
+        k.band::<5, 11, X5>(e);
     }
     if lmax >= 6 {
-        k.band::<6, 13, X6>();
+        k.band::<6, 13, X6>(e);
     }
     if lmax >= 7 {
-        k.band::<7, 15, X7>();
+        k.band::<7, 15, X7>(e);
     }
     if lmax >= 8 {
-        k.band::<8, 17, X8>();
+        k.band::<8, 17, X8>(e);
     }
     if lmax >= 9 {
-        k.band::<9, 19, X9>();
+        k.band::<9, 19, X9>(e);
     }
     if lmax >= 10 {
-        k.band::<10, 21, X10>();
+        k.band::<10, 21, X10>(e);
     }
     if lmax >= 11 {
-        k.band::<11, 23, X11>();
+        k.band::<11, 23, X11>(e);
     }
     if lmax >= 12 {
-        k.band::<12, 25, X12>();
+        k.band::<12, 25, X12>(e);
     }
     if lmax >= 13 {
-        k.band::<13, 27, X13>();
+        k.band::<13, 27, X13>(e);
     }
     if lmax >= 14 {
-        k.band::<14, 29, X14>();
+        k.band::<14, 29, X14>(e);
     }
     if lmax >= 15 {
-        k.band::<15, 31, X15>();
+        k.band::<15, 31, X15>(e);
     }
     if lmax >= 16 {
-        k.band::<16, 33, X16>();
+        k.band::<16, 33, X16>(e);
     }
 }
 

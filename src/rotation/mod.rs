@@ -38,8 +38,14 @@
 //!   Cortex-M). Applying it to one vector costs `2l+1` evaluations of band `l` and `(2l+1)²`
 //!   multiply-adds for `A⁻¹c` per band; the explicit matrix is `D_l = A⁻¹ C`,
 //!   `C_im = Y_lm(Rᵀ p_i)`.
+//!   Band 2 uses the axis set `x̂, ẑ, (x̂+ŷ)/√2, (x̂+ẑ)/√2, (ŷ+ẑ)/√2` (Filament's, after
+//!   Hable 2014): there `Rᵀp_i` are rows of `R` and sums of two, the band's values are the
+//!   quadratic forms `r_jᵀPr_k` of its Cartesian form `f₂(ω) = s·ωᵀPω`, and `A⁻¹` is sparse,
+//!   so on SIMD targets band 2 costs two 3×3 products (`P r₀`, `P r₂`, then `R` times each)
+//!   instead of five evaluations and a 5×5 solve (`sampling.rs`, `band2`; about 1.5× faster
+//!   at `L = 2` in f32; Cortex-M keeps the loop over the five directions, which is smaller).
 //!   The directions and `A⁻¹` (inverted in double-double, stored in `f64` and `f32`) come from
-//!   `codegen/src/rotation.rs`, which optimises each set for a small `κ₂(A_l)`; bands
+//!   `codegen/src/rotation.rs`, which optimises the sets of bands 3 and up for a small `κ₂(A_l)`; bands
 //!   `2..=16` are stored, one `static` per band and precision, reached through a
 //!   compile-time chain `if L >= l { band::<l>() }`, so a binary built for `L` links only the
 //!   tables of bands `≤ L` in its precision. Above band 16 the sampling entry points use the
@@ -63,10 +69,11 @@
 //!
 //! | l | 2 | 3 | 4 | 5 | 6 | 7 | 8 | 9 | 10 | 11 | 12 | 13 | 14 | 15 | 16 |
 //! |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|
-//! | κ₂ | 1.55 | 1.69 | 2.02 | 2.23 | 2.47 | 2.54 | 2.86 | 2.97 | 3.08 | 3.32 | 3.46 | 3.60 | 3.75 | 3.79 | 3.87 |
+//! | κ₂ | 2.74 | 1.69 | 2.02 | 2.23 | 2.47 | 2.54 | 2.86 | 2.97 | 3.08 | 3.32 | 3.46 | 3.60 | 3.75 | 3.79 | 3.87 |
 //!
-//! Every `κ₂ ≤ 4` (documented bound, asserted by the test). Filament's hand-picked band-2
-//! set has `κ₂ = 2.74`; spherical-Fibonacci sets with `2l+1` points are singular for odd `l`.
+//! Every `κ₂ ≤ 4` (documented bound, asserted by the test). Band 2 is the axis set above
+//! (`κ₂ = 2.74`; the optimiser reaches 1.55 there, but the axis set's structure halves the
+//! work); spherical-Fibonacci sets with `2l+1` points are singular for odd `l`.
 //!
 //! ## Accuracy
 //!
@@ -83,27 +90,28 @@
 //! rotation built and applied to one vector, default x86-64 target: SSE2, no FMA; in
 //! parentheses the ratio to the floor kernel of the same run), ns:
 //!
-//! | L | 2 | 3 | 4 | 5 | 6 | 8 | 12 | 16 |
-//! |---|---|---|---|---|---|---|---|---|
-//! | f32 sampling | 24 (5.5) | 68 (5.4) | 93 (4.5) | 220 (6.5) | 351 (7.5) | 710 (8.0) | 3 707 (13) | 17 297 (29) |
-//! | f32 ZXZXZ | 31 (7.1) | 46 (3.7) | 61 (3.0) | 138 (4.1) | 236 (5.0) | 340 (3.8) | 1 190 (4.3) | 2 152 (3.6) |
-//! | f32 recurrence | 207 | 541 | 1 541 | 1 753 | 3 059 | 4 707 | 14 606 | 23 715 |
-//! | f64 sampling | 31 (3.4) | 85 (4.7) | 181 (5.2) | 350 (6.5) | 749 (6.9) | 1 686 (9.2) | 7 186 (15) | 17 812 (14) |
-//! | f64 ZXZXZ | 35 (3.8) | 61 (3.4) | 89 (2.5) | 134 (2.5) | 143 (1.3) | 261 (1.4) | 1 041 (2.2) | 2 634 (2.0) |
-//! | f64 recurrence | 220 | 420 | 982 | 1 583 | 2 412 | 3 124 | 8 410 | 18 387 |
+//! | L | 2 | 3 | 4 | 5 | 8 | 16 |
+//! |---|---|---|---|---|---|---|
+//! | f32 sampling | 17.5 (3.8) | 54 (4.8) | 94 (5.3) | 199 (7.8) | 705 (9.0) | 10 472 (23) |
+//! | f32 ZXZXZ | 28 (6.5) | 47 (4.3) | 68 (3.9) | 126 (4.9) | 309 (4.0) | 2 024 (4.3) |
+//! | f32 recurrence | 294 | 504 | 1 329 | 1 666 | 5 080 | 21 562 |
+//! | f64 sampling | 29 (4.2) | 71 (4.3) | 151 (5.5) | 275 (6.2) | 1 419 (9.9) | 20 565 (22) |
+//! | f64 ZXZXZ | 36 (5.1) | 55 (3.3) | 78 (2.8) | 121 (2.6) | 264 (1.7) | 2 247 (2.4) |
+//! | f64 recurrence | 232 | 561 | 1 053 | 1 396 | 5 044 | 22 103 |
 //!
 //! ZXZXZ costs `O(l²)` per band with a small constant (no evaluations), so it wins from `L = 3`
-//! on, by 1.5× at `L = 3`–`5` and 8× (f32) at `L = 16`; at `L = 2` its fixed cost (the angles:
-//! a square root and a division on the critical path) loses to sampling by 10–30 %. So
+//! on, by 1.1–1.6× at `L = 3`–`5` and 5× (f32) at `L = 16`; at `L = 2` its fixed cost (the
+//! angles: a square root and a division on the critical path) loses to sampling's two 3×3
+//! products for band 2 by 1.2–1.6×. So
 //! [`Rotation::rotate`] and [`Rotation::rotate_channels`] use ZXZXZ for
 //! [`ZXZXZ_MIN_L_F32`] `=` [`ZXZXZ_MIN_L_F64`] `= 3 ≤ L ≤` [`ZXZXZ_TABLE_MAX_L`] `= 16`,
 //! sampling at `L = 2` (`L ≤` [`SAMPLING_MAX_L_F32`] / [`SAMPLING_MAX_L_F64`] where ZXZXZ does
 //! not apply), the recurrence above 16. Sampling remains available by name and fully tested;
 //! the default only follows these measurements. On targets without SIMD floats (Cortex-M,
 //! RISC-V) the same limits apply, no target-specific constant: on the Cortex-M4F
-//! (`examples/firmware`, `--test cost`) one f32 rotation at `L = 4` takes 588 instructions and
-//! 408 B of stack by ZXZXZ against 2 166 and 736 B by sampling; at `L = 2` ZXZXZ would take 275
-//! instructions against 307, but two of them are `vsqrt` and `vdiv` (14 cycles each), so the
+//! (`examples/firmware`, `--test cost`) one f32 rotation at `L = 4` takes 611 instructions and
+//! 416 B of stack by ZXZXZ against 2 166 and 736 B by sampling; at `L = 2` ZXZXZ took 275
+//! instructions before the end-of-call identity test (+14) against sampling's 321, but two of them are `vsqrt` and `vdiv` (14 cycles each), so the
 //! cycles are even and the default there, the firmware case, stays sampling. Three channels
 //! cost about 2× one channel by ZXZXZ (only the angles are shared).
 //!
@@ -122,6 +130,7 @@ pub(crate) mod zxzxz;
 use core::ops::Mul;
 
 use crate::generated::rotation as tables;
+use crate::generated::zxzxz as zx_tables;
 use crate::{coeff_count, Direction, Error, Real, Sh};
 
 /// The smallest band limit from which [`Rotation::rotate`] and [`Rotation::rotate_channels`]
@@ -444,14 +453,10 @@ impl<T: Real> Rotation<T> {
         &self,
         f: &[Sh<T, N>; C],
     ) -> [Sh<T, N>; C] {
-        match default_method::<T>(Sh::<T, N>::L) {
-            Method::Sampling => self.rotate_sampling(f),
-            Method::Zxzxz => self.rotate_zxzxz(f),
-            Method::Ivanic => self.rotate_ivanic(f),
-        }
+        self.rotate_by(f, default_method::<T>(Sh::<T, N>::L))
     }
 
-    /// Bands 0 and 1 of every channel (shared by both methods).
+    /// Bands 0 and 1 of every channel (shared by every method).
     #[inline(always)]
     fn low_bands<const N: usize, const C: usize>(&self, f: &[Sh<T, N>; C], g: &mut [Sh<T, N>; C]) {
         let d1 = self.band1();
@@ -473,7 +478,7 @@ impl<T: Real> Rotation<T> {
         &self,
         f: &[Sh<T, N>; C],
     ) -> [Sh<T, N>; C] {
-        self.rotate_by(f, true)
+        self.rotate_by(f, Method::Sampling)
     }
 
     /// Rotate `C` functions by the Ivanic–Ruedenberg recurrence (any `L ≤ 64`).
@@ -481,60 +486,40 @@ impl<T: Real> Rotation<T> {
         &self,
         f: &[Sh<T, N>; C],
     ) -> [Sh<T, N>; C] {
-        self.rotate_by(f, false)
+        self.rotate_by(f, Method::Ivanic)
     }
 
     /// Rotate `C` functions by the ZXZXZ method, `D_l = Z(α) X_lᵀ Z(β) X_l Z(γ)` (bands above
     /// [`ZXZXZ_TABLE_MAX_L`] by the recurrence).
     pub fn rotate_zxzxz<const N: usize, const C: usize>(&self, f: &[Sh<T, N>; C]) -> [Sh<T, N>; C] {
-        if self.is_identity() {
-            return *f;
-        }
-        let lmax = Sh::<T, N>::L;
-        let mut g = [Sh::<T, N>::zero(); C];
-        self.low_bands(f, &mut g);
-        if lmax >= 2 {
-            let e = zxzxz::Euler::new(&self.m, lmax);
-            Self::for_each_zx_band(
-                lmax,
-                &mut zxzxz::Direct {
-                    e: &e,
-                    src: f,
-                    dst: &mut g,
-                },
-            );
-        }
-        if lmax > ZXZXZ_TABLE_MAX_L {
-            self.ivanic_bands(f, &mut g, ZXZXZ_TABLE_MAX_L + 1);
-        }
-        g
+        self.rotate_by(f, Method::Zxzxz)
     }
 
-    /// Both methods: bands 0 and 1 directly, then the stored bands by sampling (if `sampled`),
-    /// then the rest by the recurrence.
+    /// Every method: bands 0 and 1 directly, then the method's stored bands, then the rest by
+    /// the recurrence; the exact identity returns `f` itself (bit for bit).
+    ///
+    /// The identity test comes last, after the bands: on the Cortex-M4F that is about 130 bytes
+    /// smaller than nine compares and a branch before them, for 14 instructions more per
+    /// rotation (an identity rotation is rare in a hot loop).
     #[inline(always)]
     fn rotate_by<const N: usize, const C: usize>(
         &self,
         f: &[Sh<T, N>; C],
-        sampled: bool,
+        method: Method,
     ) -> [Sh<T, N>; C] {
         let lmax = Sh::<T, N>::L;
         // Every band of `g` is written below; starting from `f` (band 0 is a copy) instead of
         // zeros saves a memset.
         let mut g = *f;
         self.low_bands(f, &mut g);
-        let mut from = 2;
-        if sampled {
-            Self::for_each_sampled_band(
-                lmax,
-                &mut sampling::Direct {
-                    r: &self.m,
-                    src: f,
-                    dst: &mut g,
-                },
-            );
-            from = SAMPLING_TABLE_MAX_L + 1;
-        }
+        let from = self.stored_bands(
+            lmax,
+            method,
+            &mut Direct {
+                src: f,
+                dst: &mut g,
+            },
+        );
         if lmax >= from {
             self.ivanic_bands(f, &mut g, from);
         }
@@ -542,6 +527,33 @@ impl<T: Real> Rotation<T> {
             return *f;
         }
         g
+    }
+
+    /// Run `job` over `method`'s stored bands `2..=min(lmax, its table)` and return the first
+    /// band left to the recurrence: the one dispatch behind [`Rotation::rotate_by`] and
+    /// [`Rotation::matrix_by`]; each method's per-band step for the jobs is in its own file
+    /// (`sampling.rs`: `Band`, `zxzxz.rs`: `XBand`).
+    #[inline(always)]
+    fn stored_bands<K: sampling::Band<T> + zxzxz::XBand<T>>(
+        &self,
+        lmax: usize,
+        method: Method,
+        job: &mut K,
+    ) -> usize {
+        match method {
+            Method::Sampling => {
+                tables::for_each_band(lmax, &self.m, job);
+                SAMPLING_TABLE_MAX_L + 1
+            }
+            Method::Zxzxz => {
+                if lmax >= 2 {
+                    let e = zxzxz::Euler::new(&self.m, lmax);
+                    zx_tables::for_each_band(lmax, &e, job);
+                }
+                ZXZXZ_TABLE_MAX_L + 1
+            }
+            Method::Ivanic => 2,
+        }
     }
 
     /// Bands `from..=L` of `g` from `f` by the recurrence, building each band matrix from the
@@ -582,65 +594,46 @@ impl<T: Real> Rotation<T> {
     /// [`block_len`]`(L)`), for applying one rotation to many vectors; by the faster method for
     /// this `L`, like [`Rotation::rotate`].
     pub fn matrix<const N: usize, const K: usize>(&self) -> ShRotation<T, N, K> {
-        if Sh::<T, N>::L <= MATRIX_SAMPLING_MAX_L {
-            self.matrix_sampling()
+        self.matrix_by(if Sh::<T, N>::L <= MATRIX_SAMPLING_MAX_L {
+            Method::Sampling
         } else {
-            self.matrix_ivanic()
-        }
+            Method::Ivanic
+        })
     }
 
     /// [`Rotation::matrix`] by the sampling method, `D_l = A⁻¹ C` (bands above
     /// [`SAMPLING_TABLE_MAX_L`] by the recurrence).
     pub fn matrix_sampling<const N: usize, const K: usize>(&self) -> ShRotation<T, N, K> {
-        self.matrix_by(true)
+        self.matrix_by(Method::Sampling)
     }
 
     /// [`Rotation::matrix`] by the Ivanic–Ruedenberg recurrence.
     pub fn matrix_ivanic<const N: usize, const K: usize>(&self) -> ShRotation<T, N, K> {
-        self.matrix_by(false)
+        self.matrix_by(Method::Ivanic)
     }
 
     /// [`Rotation::matrix`] by the ZXZXZ method: column `m` of `D_l` is `D_l e_m` (bands above
     /// [`ZXZXZ_TABLE_MAX_L`] by the recurrence).
     pub fn matrix_zxzxz<const N: usize, const K: usize>(&self) -> ShRotation<T, N, K> {
-        if self.is_identity() {
-            return ShRotation::identity();
-        }
-        let lmax = Sh::<T, N>::L;
-        let mut out = ShRotation::<T, N, K>::low_bands(self);
-        if lmax >= 2 {
-            let e = zxzxz::Euler::new(&self.m, lmax);
-            Self::for_each_zx_band(
-                lmax,
-                &mut zxzxz::Matrix {
-                    e: &e,
-                    blocks: &mut out.blocks,
-                },
-            );
-        }
-        out.ivanic_from(ZXZXZ_TABLE_MAX_L + 1);
-        out
+        self.matrix_by(Method::Zxzxz)
     }
 
+    /// Every method's matrix, in the order of [`Rotation::rotate_by`] (identity test last).
     #[inline(always)]
-    fn matrix_by<const N: usize, const K: usize>(&self, sampled: bool) -> ShRotation<T, N, K> {
+    fn matrix_by<const N: usize, const K: usize>(&self, method: Method) -> ShRotation<T, N, K> {
+        let lmax = Sh::<T, N>::L;
+        let mut out = ShRotation::<T, N, K>::low_bands(self);
+        let from = self.stored_bands(
+            lmax,
+            method,
+            &mut Matrix {
+                blocks: &mut out.blocks,
+            },
+        );
+        out.ivanic_from(from);
         if self.is_identity() {
             return ShRotation::identity();
         }
-        let lmax = Sh::<T, N>::L;
-        let mut out = ShRotation::<T, N, K>::low_bands(self);
-        let mut from = 2;
-        if sampled {
-            Self::for_each_sampled_band(
-                lmax,
-                &mut sampling::Matrix {
-                    r: &self.m,
-                    blocks: &mut out.blocks,
-                },
-            );
-            from = SAMPLING_TABLE_MAX_L + 1;
-        }
-        out.ivanic_from(from);
         out
     }
 
@@ -654,6 +647,54 @@ impl<T: Real> Rotation<T> {
         axis: Direction<T>,
     ) -> Sh<T, N> {
         z.rotate_to(self.apply(axis))
+    }
+}
+
+/// Rotate `C` coefficient vectors band by band, `src` into `dst` (the per-band steps are in
+/// `sampling.rs` and `zxzxz.rs`).
+pub(crate) struct Direct<'a, T, const N: usize, const C: usize> {
+    pub src: &'a [Sh<T, N>; C],
+    pub dst: &'a mut [Sh<T, N>; C],
+}
+
+/// Write the explicit band matrices into `blocks` (band `l` at [`block_offset`]`(l)`,
+/// row-major).
+pub(crate) struct Matrix<'a, T> {
+    pub blocks: &'a mut [T],
+}
+
+/// Band `l` (`W = 2l+1` coefficients from index `l²`) of every channel, as `(f_l, g_l)` pairs:
+/// what the per-band visitors of every method read and write. `(l+1)² ≤ N` for every visited
+/// band, so no pair is skipped (the checked gets run once per band and channel and leave no
+/// panic path).
+#[inline(always)]
+pub(crate) fn band_pairs<'a, T: Real, const N: usize, const C: usize, const W: usize>(
+    l: usize,
+    src: &'a [Sh<T, N>; C],
+    dst: &'a mut [Sh<T, N>; C],
+) -> impl Iterator<Item = (&'a [T; W], &'a mut [T; W])> {
+    let off = l * l;
+    src.iter().zip(dst.iter_mut()).filter_map(move |(f, g)| {
+        let f = f.coeffs.get(off..off + W)?.try_into().ok()?;
+        let g = g.coeffs.get_mut(off..off + W)?.try_into().ok()?;
+        Some((f, g))
+    })
+}
+
+/// Band `l`'s block (`W×W`, row-major, at [`block_offset`]`(l)`) of a block-diagonal matrix.
+#[inline(always)]
+pub(crate) fn block_mut<T, const W: usize>(blocks: &mut [T], l: usize) -> Option<&mut [T]> {
+    let off = block_offset(l);
+    blocks.get_mut(off..off + W * W)
+}
+
+/// Write `col` as column `m` of the row-major `W`-wide block `d`.
+#[inline(always)]
+pub(crate) fn set_column<T: Copy, const W: usize>(d: &mut [T], m: usize, col: &[T]) {
+    for (row, &v) in d.chunks_exact_mut(W).zip(col) {
+        if let Some(e) = row.get_mut(m) {
+            *e = v;
+        }
     }
 }
 

@@ -12,23 +12,15 @@
 
 use core::ops::{Add, Mul, Sub};
 
-use super::Rotation;
+use super::{Direct, Matrix};
 use crate::generated::rotation as tables;
 use crate::recurrence::bands_from_lanes;
-use crate::{Real, Sh};
+use crate::Real;
 
 /// A band's directions are evaluated in groups of `G`: 4 (one SIMD register of `f32`, two of
 /// `f64`) where the target has SIMD floats, which the lane arithmetic of [`V`] compiles to;
 /// else 1, one direction at a time, so the band's code appears once and stays small.
-const G: usize = if cfg!(any(
-    target_feature = "sse2",
-    target_feature = "neon",
-    target_feature = "simd128"
-)) {
-    4
-} else {
-    1
-};
+const G: usize = if crate::real::SIMD_FLOATS { 4 } else { 1 };
 
 /// The lanes `P` a band's `W` directions occupy: `W` rounded up to whole groups of 4 (the last
 /// group padded with zero directions) where [`G`] is 4, else `W`.
@@ -114,10 +106,10 @@ impl<const L: usize, const NL: usize, const W: usize> Poly<W> for Recur<L, NL> {
     }
 }
 
-/// A visitor over the stored bands, called once per band `L` with `W = 2L+1` directions by
-/// component (`W3 = 3W`: all `x`, all `y`, all `z`), `A⁻¹` transposed (`WW = W²`, row `i` is
-/// column `i`), the band's evaluation `E`, and `P =` [`lanes`]`(W)`, the lanes of the
-/// direction groups.
+/// A visitor over the stored bands, called once per band `L` with the rotation matrix `r`,
+/// `W = 2L+1` directions by component (`W3 = 3W`: all `x`, all `y`, all `z`), `A⁻¹` transposed
+/// (`WW = W²`, row `i` is column `i`), the band's evaluation `E`, and `P =` [`lanes`]`(W)`,
+/// the lanes of the direction groups.
 pub(crate) trait Band<T: Real> {
     fn band<
         const L: usize,
@@ -128,6 +120,7 @@ pub(crate) trait Band<T: Real> {
         E: Poly<W>,
     >(
         &mut self,
+        r: &[[T; 3]; 3],
         dirs: &[T; W3],
         ainvt: &[T; WW],
     );
@@ -218,13 +211,49 @@ fn solve<T: Real, const W: usize, const P: usize>(ainvt: &[T], c: &[T; P]) -> [T
     g
 }
 
-/// Rotate `C` coefficient vectors.
-pub(crate) struct Direct<'a, T, const N: usize, const C: usize> {
-    pub r: &'a [[T; 3]; 3],
-    pub src: &'a [Sh<T, N>; C],
-    pub dst: &'a mut [Sh<T, N>; C],
+/// Band 2 of `g(ω) = f(Rᵀω)` from band 2 of `f` (`F`, ascending `m`) at the stored axis set
+/// (`codegen/src/rotation.rs`, `axis_set`), where `A⁻¹ c` needs no general solve.
+///
+/// Band 2 is the quadratic form `f₂(ω) = s·ωᵀPω`, `s = ¼√(15/π)`, with `P` symmetric and
+/// traceless: `P_xy = F₀`, `P_yz = F₁`, `P_xz = F₃`, `P_xx, P_yy = ±F₄ − F₂/√3`,
+/// `P_zz = 2F₂/√3`. At the rotated points `Rᵀp_i` (rows `r_j` of `R` and `(r_j + r_k)/√2`) its
+/// values are `s·p_iᵀP'p_i` with `P' = R P Rᵀ`, `P'_jk = r_jᵀ P r_k`, and the sparse `A⁻¹` turns
+/// them into `G = (P'_xy, P'_yz, (√3/2)·P'_zz, P'_xz, P'_xx + P'_zz/2)` (using `tr P' = 0`). The
+/// five entries are the columns 0 and 2 of `R·(P r₀, P r₂)` (`P r_k = P'`s column `k` before the
+/// left factor), two 3×3 products instead of five evaluations and a 5×5 solve. Exact in exact
+/// arithmetic; in floating point a sum of 9 products per entry. Used where the target has SIMD
+/// floats ([`G`]` > 1`; see [`Direct`] for the others).
+#[inline(always)]
+fn band2<T: Real>(r: &[[T; 3]; 3], f: &[T; 5]) -> [T; 5] {
+    let [[a, b, c], [d, e, ff], [g, h, i]] = *r;
+    let t = f[2] * T::from_f64(0.577_350_269_189_625_8); // F₂/√3
+    let (p0, p1, p2) = (
+        V([f[4] - t, f[0], f[3], T::ZERO]),
+        V([f[0], -f[4] - t, f[1], T::ZERO]),
+        V([f[3], f[1], t + t, T::ZERO]),
+    );
+    let s = V::<T, 4>::splat;
+    // P r₀ and P r₂ (P symmetric: its columns are its rows).
+    let v0 = p0 * s(a) + p1 * s(b) + p2 * s(c);
+    let v2 = p0 * s(g) + p1 * s(h) + p2 * s(i);
+    // R·v = Σ_j (column j of R)·v_j.
+    let (c0, c1, c2) = (
+        V([a, d, g, T::ZERO]),
+        V([b, e, h, T::ZERO]),
+        V([c, ff, i, T::ZERO]),
+    );
+    let [w00, w10, w20, _] = (c0 * s(v0.0[0]) + c1 * s(v0.0[1]) + c2 * s(v0.0[2])).0;
+    let [_, w12, w22, _] = (c0 * s(v2.0[0]) + c1 * s(v2.0[1]) + c2 * s(v2.0[2])).0;
+    [
+        w10,
+        w12,
+        T::from_f64(0.866_025_403_784_438_6) * w22,
+        w20,
+        w00 + T::HALF * w22,
+    ]
 }
 
+/// Rotate `C` coefficient vectors: `g_l = A⁻¹ c`.
 impl<T: Real, const N: usize, const C: usize> Band<T> for Direct<'_, T, N, C> {
     #[inline(always)]
     fn band<
@@ -236,13 +265,13 @@ impl<T: Real, const N: usize, const C: usize> Band<T> for Direct<'_, T, N, C> {
         E: Poly<W>,
     >(
         &mut self,
+        r: &[[T; 3]; 3],
         dirs: &[T; W3],
         ainvt: &[T; WW],
     ) {
         let Some(dirs) = components::<T, W>(dirs) else {
             return;
         };
-        let off = L * L;
         // Bands 2 and 3 fold each channel's coefficients into the evaluation
         // (`Q̄·(f₊C + f₋S)`, with `Q̄`'s constants folded into `f`), fewer operations than the
         // band's values and a dot product. From band 4 on, the channels share one evaluation of
@@ -253,7 +282,7 @@ impl<T: Real, const N: usize, const C: usize> Band<T> for Direct<'_, T, N, C> {
         // `rotate_channels` is bit-identical to `rotate` of that channel.
         let cols = (L > tables::FOLD_MAX_L).then(|| {
             at_points::<T, W, P, W>(
-                self.r,
+                r,
                 dirs,
                 // One call per group of directions: inlined, the groups' `2L+1` values each
                 // are interleaved and spill (measured 8 % more instructions and 20–30 % more
@@ -262,14 +291,20 @@ impl<T: Real, const N: usize, const C: usize> Band<T> for Direct<'_, T, N, C> {
                 |x, y, z| E::values(x, y, z),
             )
         });
-        for (src, dst) in self.src.iter().zip(self.dst.iter_mut()) {
-            // `(L+1)² ≤ N` for every visited band: the gets succeed, once per band.
-            let (Some(Ok(f)), Some(g)) = (
-                src.coeffs.get(off..off + W).map(<&[T; W]>::try_from),
-                dst.coeffs.get_mut(off..off + W),
-            ) else {
-                return;
-            };
+        for (f, g) in super::band_pairs::<T, N, C, W>(L, self.src, self.dst) {
+            // Straight-line, `band2` is ~900 bytes more Cortex-M4F code than the loop over the
+            // five directions below (2968 against 2032 B for the size probe's evaluate +
+            // project + rotate at `L = 2`, over its 2 KiB budget), so targets without SIMD
+            // floats keep the loop, which is exact for any stored set.
+            if L == 2 && G > 1 {
+                if let (Ok(f), Ok(g)) = (
+                    <&[T; 5]>::try_from(&f[..]),
+                    <&mut [T; 5]>::try_from(&mut g[..]),
+                ) {
+                    *g = band2(r, f);
+                }
+                continue;
+            }
             // c_i = Σ_n f_n Y_{L,n−L}(Rᵀp_i).
             let c = match &cols {
                 Some(cols) => {
@@ -283,7 +318,7 @@ impl<T: Real, const N: usize, const C: usize> Band<T> for Direct<'_, T, N, C> {
                 }
                 None => {
                     let [c] = at_points::<T, W, P, 1>(
-                        self.r,
+                        r,
                         dirs,
                         #[inline(always)]
                         |x, y, z| [E::dot(x, y, z, f)],
@@ -298,13 +333,7 @@ impl<T: Real, const N: usize, const C: usize> Band<T> for Direct<'_, T, N, C> {
     }
 }
 
-/// Write the explicit band matrices `D_l = A⁻¹ C` into `blocks` (band `l` at offset
-/// `block_offset(l)`, row-major).
-pub(crate) struct Matrix<'a, T> {
-    pub r: &'a [[T; 3]; 3],
-    pub blocks: &'a mut [T],
-}
-
+/// The explicit band matrices, `D_l = A⁻¹ C`.
 impl<T: Real> Band<T> for Matrix<'_, T> {
     #[inline(always)]
     fn band<
@@ -316,40 +345,27 @@ impl<T: Real> Band<T> for Matrix<'_, T> {
         E: Poly<W>,
     >(
         &mut self,
+        r: &[[T; 3]; 3],
         dirs: &[T; W3],
         ainvt: &[T; WW],
     ) {
         let Some(dirs) = components::<T, W>(dirs) else {
             return;
         };
-        let off = super::block_offset(L);
-        let Some(d) = self.blocks.get_mut(off..off + W * W) else {
+        let Some(d) = super::block_mut::<T, W>(self.blocks, L) else {
             return;
         };
         // cols[m][i] = C_im = Y_{L,m−L}(q_i).
         // Not inlined, for the reason given in `Direct`.
         let cols = at_points::<T, W, P, W>(
-            self.r,
+            r,
             dirs,
             #[inline(never)]
             |x, y, z| E::values(x, y, z),
         );
         // Column m of D is A⁻¹ (column m of C), one lane per row.
         for (m, col) in cols.iter().enumerate() {
-            let dm = solve::<T, W, P>(ainvt, col);
-            for (drow, &v) in d.chunks_exact_mut(W).zip(&dm) {
-                if let Some(e) = drow.get_mut(m) {
-                    *e = v;
-                }
-            }
+            super::set_column::<T, W>(d, m, &solve::<T, W, P>(ainvt, col));
         }
-    }
-}
-
-impl<T: Real> Rotation<T> {
-    /// Run a visitor over the stored bands `2..=min(lmax, MAX_TABLE_L)`.
-    #[inline(always)]
-    pub(crate) fn for_each_sampled_band<K: Band<T>>(lmax: usize, k: &mut K) {
-        tables::for_each_band::<T, K>(lmax, k);
     }
 }

@@ -34,9 +34,9 @@
 //! pattern did not unroll and cost 2× at `L = 2`. The blocks are also stored per band and
 //! precision (output class by class, row-major), for [`super::zxzxz_table`] and the tests.
 
-use super::Rotation;
+use super::{Direct, Matrix};
 use crate::generated::zxzxz as tables;
-use crate::{Math, Real, Sh};
+use crate::{Math, Real};
 
 /// The largest band with a stored `X_l`; above it the ZXZXZ entry points use the recurrence.
 pub(crate) const MAX_ZX_L: usize = tables::MAX_ZX_L;
@@ -280,73 +280,39 @@ pub(crate) trait XMat<const L: usize> {
     fn xt<T: Real>(v: &Split<T, L>) -> Split<T, L>;
 }
 
-/// A visitor over the stored bands, called once per band `L` with `W = 2L+1` and its
-/// products `X`.
+/// A visitor over the stored bands, called once per band `L` with the rotation's angles `e`,
+/// `W = 2L+1` and the band's products `X`.
 pub(crate) trait XBand<T: Real> {
-    fn band<const L: usize, const W: usize, X: XMat<L>>(&mut self);
+    fn band<const L: usize, const W: usize, X: XMat<L>>(&mut self, e: &Euler<T>);
 }
 
-/// Rotate `C` coefficient vectors.
-pub(crate) struct Direct<'a, T, const N: usize, const C: usize> {
-    pub e: &'a Euler<T>,
-    pub src: &'a [Sh<T, N>; C],
-    pub dst: &'a mut [Sh<T, N>; C],
-}
-
+/// Rotate `C` coefficient vectors: `g_l = D_l f_l`.
 impl<T: Real, const N: usize, const C: usize> XBand<T> for Direct<'_, T, N, C> {
     #[inline(always)]
-    fn band<const L: usize, const W: usize, X: XMat<L>>(&mut self) {
-        let off = L * L;
-        for (src, dst) in self.src.iter().zip(self.dst.iter_mut()) {
-            // `(L+1)² ≤ N` for every visited band: the gets succeed, once per band.
-            let (Some(Ok(f)), Some(g)) = (
-                src.coeffs.get(off..off + W).map(<[T; W]>::try_from),
-                dst.coeffs.get_mut(off..off + W),
-            ) else {
-                return;
-            };
-            self.e.band::<L, X>(Split::from_band::<W>(&f)).write_band(g);
+    fn band<const L: usize, const W: usize, X: XMat<L>>(&mut self, e: &Euler<T>) {
+        for (f, g) in super::band_pairs::<T, N, C, W>(L, self.src, self.dst) {
+            e.band::<L, X>(Split::from_band::<W>(f)).write_band(g);
         }
     }
 }
 
-/// Write the explicit band matrices into `blocks` (band `l` at `block_offset(l)`, row-major):
-/// column `m` of `D_l` is `D_l e_m`.
-pub(crate) struct Matrix<'a, T> {
-    pub e: &'a Euler<T>,
-    pub blocks: &'a mut [T],
-}
-
+/// The explicit band matrices: column `m` of `D_l` is `D_l e_m`.
 impl<T: Real> XBand<T> for Matrix<'_, T> {
     #[inline(always)]
-    fn band<const L: usize, const W: usize, X: XMat<L>>(&mut self) {
-        let off = super::block_offset(L);
-        let Some(d) = self.blocks.get_mut(off..off + W * W) else {
+    fn band<const L: usize, const W: usize, X: XMat<L>>(&mut self, e: &Euler<T>) {
+        let Some(d) = super::block_mut::<T, W>(self.blocks, L) else {
             return;
         };
         for m in 0..W {
-            let mut e = [T::ZERO; W];
-            if let Some(v) = e.get_mut(m) {
+            let mut unit = [T::ZERO; W];
+            if let Some(v) = unit.get_mut(m) {
                 *v = T::ONE;
             }
             let mut col = [T::ZERO; W];
-            self.e
-                .band::<L, X>(Split::from_band::<W>(&e))
+            e.band::<L, X>(Split::from_band::<W>(&unit))
                 .write_band(&mut col);
-            for (drow, &v) in d.chunks_exact_mut(W).zip(&col) {
-                if let Some(e) = drow.get_mut(m) {
-                    *e = v;
-                }
-            }
+            super::set_column::<T, W>(d, m, &col);
         }
-    }
-}
-
-impl<T: Real> Rotation<T> {
-    /// Run a visitor over the stored bands `2..=min(lmax, MAX_ZX_L)`.
-    #[inline(always)]
-    pub(crate) fn for_each_zx_band<K: XBand<T>>(lmax: usize, k: &mut K) {
-        tables::for_each_band::<T, K>(lmax, k);
     }
 }
 
