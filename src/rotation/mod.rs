@@ -79,7 +79,7 @@
 //!
 //! Rotate-then-evaluate against evaluation at `Rᵀω` (`tests/rotation.rs`, max over random
 //! rotations and directions, relative to `‖a‖`): `≤ 8e-15` in f64 for every `L ≤ 12` and all
-//! three methods (ZXZXZ: `7.2e-15` at `L = 12`), `≤ 7.5e-7` in f32 for `L ≤ 8` (the bound is
+//! three methods (ZXZXZ: `7.2e-15` at `L = 12`), `≤ 7.6e-7` in f32 for `L ≤ 8` (the bound is
 //! `1e-6`). All three match `D_l[n][m] = ∫ Y_ln(ω) Y_lm(Rᵀω) dω` by exact quadrature to
 //! `2e-14` (f64, `L ≤ 12`), also at 180° turns and turns within `1e-7` rad of the identity.
 //!

@@ -153,14 +153,21 @@ impl<T: Real> Powers<T> {
             c: [T::ZERO; MAX_ZX_L],
             s: [T::ZERO; MAX_ZX_L],
         };
-        // From m = 1, not m = 0: `1·c₁ − 0·s₁` would not fold (NaN rules). A counted loop
-        // with a constant bound, so that it unrolls.
-        let (mut c, mut s) = (c1, s1);
-        let mut i = 0;
+        // `e^{imθ} = e^{iaθ}·e^{ibθ}` with `a = ⌊m/2⌋, b = m − a`: the highest power is
+        // `⌈log₂ m⌉` complex products deep instead of `m − 1`, and these powers start every
+        // band's chain of z-rotations and block products. Each product adds one rounding, as
+        // in the serial form, so the error still grows like `m·ε`. A counted loop with a
+        // constant bound, so that it unrolls and the indices fold.
+        if let (Some(c), Some(s)) = (p.c.first_mut(), p.s.first_mut()) {
+            (*c, *s) = (c1, s1);
+        }
+        let mut i = 1;
         while i < lmax && i < MAX_ZX_L {
-            p.c[i] = c;
-            p.s[i] = s;
-            (c, s) = (c * c1 - s * s1, c * s1 + s * c1);
+            let (a, b) = ((i + 1) / 2 - 1, i - (i + 1) / 2);
+            let (ca, sa) = (p.c[a], p.s[a]);
+            let (cb, sb) = (p.c[b], p.s[b]);
+            p.c[i] = ca * cb - sa * sb;
+            p.s[i] = ca * sb + sa * cb;
             i += 1;
         }
         p
