@@ -163,7 +163,7 @@ impl<T: Real> Powers<T> {
         }
         let mut i = 1;
         while i < lmax && i < MAX_ZX_L {
-            let (a, b) = ((i + 1) / 2 - 1, i - (i + 1) / 2);
+            let (a, b) = (i.div_ceil(2) - 1, i - i.div_ceil(2));
             let (ca, sa) = (p.c[a], p.s[a]);
             let (cb, sb) = (p.c[b], p.s[b]);
             p.c[i] = ca * cb - sa * sb;
