@@ -109,8 +109,8 @@
 //! not apply), the recurrence above 16. Sampling remains available by name and fully tested;
 //! the default only follows these measurements. On targets without SIMD floats (Cortex-M,
 //! RISC-V) the same limits apply, no target-specific constant: on the Cortex-M4F
-//! (`examples/firmware`, `--test cost`) one f32 rotation at `L = 4` takes 611 instructions and
-//! 416 B of stack by ZXZXZ against 2 166 and 736 B by sampling; at `L = 2` ZXZXZ took 275
+//! (`examples/firmware`, `--test cost`) one f32 rotation at `L = 4` takes 598 instructions and
+//! 408 B of stack by ZXZXZ against 2 166 and 736 B by sampling; at `L = 2` ZXZXZ took 275
 //! instructions before the end-of-call identity test (+14) against sampling's 321, but two of them are `vsqrt` and `vdiv` (14 cycles each), so the
 //! cycles are even and the default there, the firmware case, stays sampling. Three channels
 //! cost about 2× one channel by ZXZXZ (only the angles are shared).
