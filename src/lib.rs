@@ -114,7 +114,7 @@
 //!   (directions, rotations, coefficient arrays; `GpuShRgb`, under `bytemuck`, documents the
 //!   std140/std430 layout of an RGB set).
 #![no_std]
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod advisor;

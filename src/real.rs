@@ -101,6 +101,11 @@ pub trait Real:
     /// Select the table of this precision from a pair generated in both precisions: the
     /// unused one is dropped by the optimiser, so a binary carries only the tables it reads.
     fn pick<'a, const K: usize>(f32s: &'a [f32; K], f64s: &'a [f64; K]) -> &'a [Self; K];
+    /// `Some(s)` when `Self` is `f32`, else `None`: the entry to kernels written for `f32`
+    /// lanes only (the x86-64 ZXZXZ kernel); folds to a constant.
+    fn as_f32s(s: &[Self]) -> Option<&[f32]>;
+    /// [`Real::as_f32s`] for a mutable slice.
+    fn as_f32s_mut(s: &mut [Self]) -> Option<&mut [f32]>;
 }
 
 /// Whether every value is finite, by one comparison: `v − v` is `+0` for a finite `v` and NaN
@@ -113,10 +118,10 @@ pub(crate) fn all_finite<T: Real>(values: impl IntoIterator<Item = T>) -> bool {
 }
 
 macro_rules! choose {
-    (first, $a:ident, $b:ident) => {
+    (first, $a:tt, $b:tt) => {
         $a
     };
-    (second, $a:ident, $b:ident) => {
+    (second, $a:tt, $b:tt) => {
         $b
     };
 }
@@ -217,6 +222,24 @@ macro_rules! impl_real {
             fn pick<'a, const K: usize>(f32s: &'a [f32; K], f64s: &'a [f64; K]) -> &'a [Self; K] {
                 let _ = (f32s, f64s);
                 choose!($pick, f32s, f64s)
+            }
+            #[inline(always)]
+            fn as_f32s(s: &[Self]) -> Option<&[f32]> {
+                choose!($pick, { Some(s) }, {
+                    {
+                        let _ = s;
+                        None
+                    }
+                })
+            }
+            #[inline(always)]
+            fn as_f32s_mut(s: &mut [Self]) -> Option<&mut [f32]> {
+                choose!($pick, { Some(s) }, {
+                    {
+                        let _ = s;
+                        None
+                    }
+                })
             }
         }
     };

@@ -47,7 +47,7 @@ pub(crate) const fn sqrt_ratio(p: u64, q: u64) -> f64 {
         let a = p << s1;
         let (quo, rem) = (a / q, a % q);
         let r2 = rem << s2;
-        ((quo << s2) + r2 / q, r2 % q != 0)
+        ((quo << s2) + r2 / q, !r2.is_multiple_of(q))
     } else {
         let d = q << (-sh);
         (p / d, p % d != 0)
@@ -347,7 +347,11 @@ impl<T: Real, const C: usize> Rows<T, C> {
     ) {
         let last = l / 4;
         let [s0, s1] = &mut self.q;
-        let (cur, prev) = if R % 2 == 0 { (s0, &*s1) } else { (s1, &*s0) };
+        let (cur, prev) = if R.is_multiple_of(2) {
+            (s0, &*s1)
+        } else {
+            (s1, &*s0)
+        };
         // Band `l` is `out[l² ..= l² + 2l]`, `band[l + k] = Y_l^k`, `band[l − k] = Y_l^{−k}`:
         // the `rchunks` of `band[..= l]` (lane-reversed) and the `chunks` of `band[l..]` run over
         // `m = 4j .. 4j+4` in step with the rows. They share `band[l]`, so the `−m` runs go

@@ -270,6 +270,16 @@ pub fn source() -> String {
         writeln!(s, "        {l} => Some(T::pick(&XP_{l}_F32, &XP_{l}_F64)),").unwrap();
     }
     s.push_str("        _ => None,\n    }\n}\n");
+    s.push_str(
+        "\n/// The `f32` block entries of band `l` in a constant context (empty if not stored): the\n\
+         /// SSE kernel's lane tables (`rotation/zxzxz_sse.rs`) are built from them at compile time.\n\
+         #[allow(dead_code)] // read only by the x86-64 kernel\n\
+         pub(crate) const fn table_f32(l: usize) -> &'static [f32] {\n    match l {\n",
+    );
+    for l in 2..=MAX_ZX_L {
+        writeln!(s, "        {l} => &XP_{l}_F32,").unwrap();
+    }
+    s.push_str("        _ => &[],\n    }\n}\n");
     for l in 2..=MAX_ZX_L {
         products(&mut s, l);
     }

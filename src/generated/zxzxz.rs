@@ -603,6 +603,30 @@ pub(crate) fn table<T: Real>(l: usize) -> Option<&'static [T]> {
     }
 }
 
+/// The `f32` block entries of band `l` in a constant context (empty if not stored): the
+/// SSE kernel's lane tables (`rotation/zxzxz_sse.rs`) are built from them at compile time.
+#[allow(dead_code)] // read only by the x86-64 kernel
+pub(crate) const fn table_f32(l: usize) -> &'static [f32] {
+    match l {
+        2 => &XP_2_F32,
+        3 => &XP_3_F32,
+        4 => &XP_4_F32,
+        5 => &XP_5_F32,
+        6 => &XP_6_F32,
+        7 => &XP_7_F32,
+        8 => &XP_8_F32,
+        9 => &XP_9_F32,
+        10 => &XP_10_F32,
+        11 => &XP_11_F32,
+        12 => &XP_12_F32,
+        13 => &XP_13_F32,
+        14 => &XP_14_F32,
+        15 => &XP_15_F32,
+        16 => &XP_16_F32,
+        _ => &[],
+    }
+}
+
 /// Band 2: `X_2` and `X_2ᵀ` times a band vector, straight-line over the blocks.
 pub(crate) struct X2;
 

@@ -26,7 +26,11 @@
 //!   (`codegen/src/zxzxz.rs`, constants in the code, the blocks also stored per band and
 //!   precision for [`zxzxz_table`]), for bands `2..=`[`ZXZXZ_TABLE_MAX_L`]` = 16`; above it the
 //!   recurrence. Cost per band: `≈ (2l+1)²/2` multiply-adds plus `6l` for the three
-//!   z-rotations, no evaluations, no `A⁻¹`.
+//!   z-rotations, no evaluations, no `A⁻¹`. On x86-64 in `f32` for `2 ≤ L ≤ 7`
+//!   (`zxzxz_sse.rs`) the same product runs in SSE registers, one per parity class (bands 2
+//!   and 3 share one register set), and without any square root: `ρ = |u||v|`, the one root of
+//!   the angles, is carried through the band instead of divided out and cancels between the
+//!   γ, β and α steps, so the first band operation waits only for two overlapping divisions.
 //! * **Sampling** ([`Rotation::rotate_sampling`], the primary method, the default at
 //!   `L = 2`):
 //!   for each band `l ≥ 2`, `2l+1` stored directions `p_i` with `A_in = Y_ln(p_i)`;
@@ -99,6 +103,19 @@
 //! | f64 ZXZXZ | 36 (5.1) | 55 (3.3) | 78 (2.8) | 121 (2.6) | 264 (1.7) | 2 247 (2.4) |
 //! | f64 recurrence | 232 | 561 | 1 053 | 1 396 | 5 044 | 22 103 |
 //!
+//! With the x86-64 `f32` register kernel (`zxzxz_sse.rs`, 2026-12-14, another run of the
+//! same bench; `L = 2` by name, `L = 8` still the scalar code):
+//!
+//! | L | 2 | 3 | 4 | 5 | 6 | 8 |
+//! |---|---|---|---|---|---|---|
+//! | f32 sampling | 15.3 (3.9) | 45 (5.7) | 85 (7.4) | 163 (8.1) | 269 (7.0) | 678 (9.3) |
+//! | f32 ZXZXZ | 25 (6.5) | 38 (4.8) | 56 (4.8) | 91 (4.5) | 105 (2.7) | 264 (3.6) |
+//!
+//! The floor's own time moves by ±20 % between runs, so across runs compare in one process:
+//! against the scalar ZXZXZ of the previous commit, alternating windows of both in one
+//! binary (median of the per-window ratios, two builds), the kernel takes 0.64–0.81 /
+//! 0.68–0.80 / 0.69–0.82 / 0.65–0.75 of its time at `L = 3 / 4 / 5 / 6`.
+//!
 //! ZXZXZ costs `O(l²)` per band with a small constant (no evaluations), so it wins from `L = 3`
 //! on, by 1.1–1.6× at `L = 3`–`5` and 5× (f32) at `L = 16`; at `L = 2` its fixed cost (the
 //! angles: a square root and a division on the critical path) loses to sampling's two 3×3
@@ -126,6 +143,7 @@ mod ivanic;
 pub(crate) mod sampling;
 mod zaxis;
 pub(crate) mod zxzxz;
+mod zxzxz_sse;
 
 use core::ops::Mul;
 
@@ -512,14 +530,19 @@ impl<T: Real> Rotation<T> {
         // zeros saves a memset.
         let mut g = *f;
         self.low_bands(f, &mut g);
-        let from = self.stored_bands(
-            lmax,
-            method,
-            &mut Direct {
-                src: f,
-                dst: &mut g,
-            },
-        );
+        let from = if method == Method::Zxzxz && zxzxz_sse::handles::<T>(lmax) {
+            zxzxz_sse::rotate(&self.m, f, &mut g);
+            lmax + 1
+        } else {
+            self.stored_bands(
+                lmax,
+                method,
+                &mut Direct {
+                    src: f,
+                    dst: &mut g,
+                },
+            )
+        };
         if lmax >= from {
             self.ivanic_bands(f, &mut g, from);
         }

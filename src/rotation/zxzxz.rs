@@ -48,18 +48,18 @@ const fn class(l: usize, n: usize) -> usize {
 }
 
 /// `2a + b → 2b + a`: the input class of the block for output class `c`.
-const fn swap(c: usize) -> usize {
+pub(super) const fn swap(c: usize) -> usize {
     ((c & 1) << 1) | (c >> 1)
 }
 
 /// The indices of band `l` grouped by class (ascending within each), and where each class
 /// starts (`off[c]..off[c + 1]`): the order of the stored blocks.
-struct Layout {
-    ord: [usize; 2 * MAX_ZX_L + 1],
-    off: [usize; 5],
+pub(super) struct Layout {
+    pub(super) ord: [usize; 2 * MAX_ZX_L + 1],
+    pub(super) off: [usize; 5],
 }
 
-const fn layout(l: usize) -> Layout {
+pub(super) const fn layout(l: usize) -> Layout {
     let mut ord = [0; 2 * MAX_ZX_L + 1];
     let mut off = [0; 5];
     let mut k = 0;
@@ -141,14 +141,14 @@ impl<T: Real, const L: usize> Split<T, L> {
 /// complex powers of `e^{iθ}`: rounding grows like `m·ε`, as in
 /// [`Rotation::rotate_z_cos_sin`].
 #[derive(Clone, Copy)]
-struct Powers<T> {
-    c: [T; MAX_ZX_L],
-    s: [T; MAX_ZX_L],
+pub(super) struct Powers<T> {
+    pub(super) c: [T; MAX_ZX_L],
+    pub(super) s: [T; MAX_ZX_L],
 }
 
 impl<T: Real> Powers<T> {
     #[inline(always)]
-    fn new(c1: T, s1: T, lmax: usize) -> Self {
+    pub(super) fn new(c1: T, s1: T, lmax: usize) -> Self {
         let mut p = Self {
             c: [T::ZERO; MAX_ZX_L],
             s: [T::ZERO; MAX_ZX_L],
@@ -209,55 +209,73 @@ fn inv_sqrt<T: Real>(x: T) -> T {
     }
 }
 
+/// `u₀' = 4q_k·(w + iz)` and `v₀' = 4q_k·(y − ix)` for the largest `|q_k|` (module docs): sums
+/// of entries of `r`, no square root.
+#[inline(always)]
+pub(super) fn half_angles<T: Real>(r: &[[T; 3]; 3]) -> ((T, T), (T, T)) {
+    let [[r00, r01, r02], [r10, r11, r12], [r20, r21, r22]] = *r;
+    let one = T::ONE;
+    let tr = r00 + r11 + r22;
+    // The diagonal sums as two levels of additions, not three: they start the chain every band
+    // of the rotation waits for.
+    if tr >= r00 && tr >= r11 && tr >= r22 {
+        (
+            ((one + r00) + (r11 + r22), r10 - r01),
+            (r02 - r20, r12 - r21),
+        )
+    } else if r00 >= r11 && r00 >= r22 {
+        (
+            (r21 - r12, r02 + r20),
+            (r01 + r10, -((one + r00) - (r11 + r22))),
+        )
+    } else if r11 >= r22 {
+        (
+            (r02 - r20, r12 + r21),
+            ((one + r11) - (r00 + r22), -(r01 + r10)),
+        )
+    } else {
+        (
+            (r10 - r01, (one + r22) - (r00 + r11)),
+            (r12 + r21, -(r02 + r20)),
+        )
+    }
+}
+
+/// The ZYZ angles `α, β, γ` of `r` as `(cos, sin)` pairs (module docs).
+#[inline(always)]
+pub(super) fn angles<T: Real>(r: &[[T; 3]; 3]) -> [(T, T); 3] {
+    let ((u0, u1), (v0, v1)) = half_angles(r);
+    let one = T::ONE;
+    let (a, b) = (u0 * u0 + u1 * u1, v0 * v0 + v1 * v1);
+    let tiny = T::MIN_POSITIVE;
+    let (ut, vt) = (a < tiny, b < tiny);
+    let ((u0, u1), a1) = if ut {
+        ((one, T::ZERO), one)
+    } else {
+        ((u0, u1), a)
+    };
+    let ((v0, v1), b1) = if vt {
+        ((one, T::ZERO), one)
+    } else {
+        ((v0, v1), b)
+    };
+    let (p, h) = (a1 * b1, a + b);
+    // t = 1/(√(a₁b₁)·(a+b)): then 1/√(a₁b₁) = t·(a+b), sin β = 2√(ab)/(a+b) = 2ab·t and
+    // cos β = (a−b)/(a+b) = (a−b)(a+b)·a₁b₁·t² (exact in the replaced cases too).
+    let t = inv_sqrt(p * h * h);
+    let rs = t * h;
+    let cb = (a - b) * h * p * t * t;
+    let sb = if ut || vt { T::ZERO } else { T::TWO * p * t };
+    let (ca, sa) = ((u0 * v0 - u1 * v1) * rs, (u0 * v1 + u1 * v0) * rs);
+    let (cg, sg) = ((u0 * v0 + u1 * v1) * rs, (u1 * v0 - u0 * v1) * rs);
+    [(ca, sa), (cb, sb), (cg, sg)]
+}
+
 impl<T: Real> Euler<T> {
-    /// The ZYZ angles of `r` as `(cos, sin)` pairs and their powers up to band `lmax` (module
-    /// docs).
+    /// The ZYZ angles of `r` and their powers up to band `lmax`.
     #[inline(always)]
     pub(crate) fn new(r: &[[T; 3]; 3], lmax: usize) -> Self {
-        let [[r00, r01, r02], [r10, r11, r12], [r20, r21, r22]] = *r;
-        let one = T::ONE;
-        let tr = r00 + r11 + r22;
-        // u₀' = 4q_k·(w + iz), v₀' = 4q_k·(y − ix) for the largest |q_k|.
-        let ((u0, u1), (v0, v1)) = if tr >= r00 && tr >= r11 && tr >= r22 {
-            ((one + tr, r10 - r01), (r02 - r20, r12 - r21))
-        } else if r00 >= r11 && r00 >= r22 {
-            (
-                (r21 - r12, r02 + r20),
-                (r01 + r10, -(one + r00 - r11 - r22)),
-            )
-        } else if r11 >= r22 {
-            (
-                (r02 - r20, r12 + r21),
-                (one - r00 + r11 - r22, -(r01 + r10)),
-            )
-        } else {
-            (
-                (r10 - r01, one - r00 - r11 + r22),
-                (r12 + r21, -(r02 + r20)),
-            )
-        };
-        let (a, b) = (u0 * u0 + u1 * u1, v0 * v0 + v1 * v1);
-        let tiny = T::MIN_POSITIVE;
-        let (ut, vt) = (a < tiny, b < tiny);
-        let ((u0, u1), a1) = if ut {
-            ((one, T::ZERO), one)
-        } else {
-            ((u0, u1), a)
-        };
-        let ((v0, v1), b1) = if vt {
-            ((one, T::ZERO), one)
-        } else {
-            ((v0, v1), b)
-        };
-        let (p, h) = (a1 * b1, a + b);
-        // t = 1/(√(a₁b₁)·(a+b)): then 1/√(a₁b₁) = t·(a+b), sin β = 2√(ab)/(a+b) = 2ab·t and
-        // cos β = (a−b)/(a+b) = (a−b)(a+b)·a₁b₁·t² (exact in the replaced cases too).
-        let t = inv_sqrt(p * h * h);
-        let rs = t * h;
-        let cb = (a - b) * h * p * t * t;
-        let sb = if ut || vt { T::ZERO } else { T::TWO * p * t };
-        let (ca, sa) = ((u0 * v0 - u1 * v1) * rs, (u0 * v1 + u1 * v0) * rs);
-        let (cg, sg) = ((u0 * v0 + u1 * v1) * rs, (u1 * v0 - u0 * v1) * rs);
+        let [(ca, sa), (cb, sb), (cg, sg)] = angles(r);
         let lmax = if lmax < MAX_ZX_L { lmax } else { MAX_ZX_L };
         Self {
             alpha: Powers::new(ca, sa, lmax),

@@ -1,0 +1,771 @@
+//! The ZXZXZ rotation in SSE registers and without a square root: x86-64, `f32`, band
+//! limits `2 ≤ L ≤` [`MAX_L`]; the default [`Rotation::rotate`](crate::Rotation::rotate) for
+//! `3 ≤ L ≤ 7` there (and [`Rotation::rotate_zxzxz`](crate::Rotation::rotate_zxzxz) from
+//! `L = 2`).
+//!
+//! ## Layout
+//!
+//! The product of `zxzxz.rs`, `D_l = Z(α) X_lᵀ Z(β) X_l Z(γ)`, in a layout where every step is
+//! lane-by-lane. Band `l` is four registers, one per parity class of `zxzxz.rs`
+//! (`c = 2·[m < 0] + [l+|m| odd]`); lane `j` of class `c` holds `m` with `|m| = p_c + 2j`,
+//! `p_c = (l + c) mod 2`. Bands up to 7 fit: a class has at most 4 members.
+//!
+//! * **z-rotations**: `m` and `−m` sit in the same lane of classes `c` and `c + 2`, so
+//!   `(v_m, v_−m) ↦ (v_m cos mθ − v_−m sin mθ, v_m sin mθ + v_−m cos mθ)` is four multiplies
+//!   and two adds per pair of registers, with `cos mθ, sin mθ` for even `m` (`0, 2, 4, 6`) and
+//!   odd `m` (`1, 3, 5, 7`) in lanes.
+//! * **`X_l` and `X_lᵀ`**: both map class `swap(c)` to class `c` (the block pattern), so each
+//!   output register is `Σ_k d_k ⊙ x[j ⊕ k]`, the input register with its lanes permuted by
+//!   `j ↦ j xor k` (one shuffle) times a constant "xor-diagonal" `d_k[i] = X[n(i)][n(i ⊕ k)]`;
+//!   all-zero diagonals are skipped at compile time. The diagonals are built at compile time
+//!   from the stored `f32` blocks (`table_f32` in `src/generated/zxzxz.rs`): one source for
+//!   `X_l`.
+//! * **Bands 2 and 3 share registers**: their classes have at most two members and use only
+//!   the diagonals `k = 0, 1`, which keep lane pairs apart, so band 2 sits in lanes 0–1 and
+//!   band 3 in lanes 2–3 (asserted at compile time): one pass for both.
+//!
+//! ## No square root
+//!
+//! With `u, v` the half angles of `zxzxz.rs` (`a = |u|²`, `b = |v|²`, `a + b ∈ [4, 16]`),
+//! `w_γ = u v̄ = ρ e^{iγ}` and `w_α = u v = ρ e^{iα}`, `ρ² = p = ab`, `cos β = (a − b)/(a + b)`,
+//! `sin β = 2ρ/(a + b)`. Only `ρ` itself needs a root, and it can be carried instead of
+//! divided out: the γ step multiplies lane `m` by `w_γ^m · p^{−⌊m/2⌋}`, which is `e^{imγ}` for
+//! even `m` and `ρ·e^{imγ}` for odd `m`. `X_l` maps each class onto one class, so after it a
+//! whole register carries `ρ` or not, and in every pair `(v_m, v_−m)` of the β step exactly
+//! one member does (the second for even `l`, the first for odd `l`); there
+//! `sin mβ = ŝ_m·sin β` with `ŝ_m` a polynomial in `cos β` (products like those of the powers,
+//! with `sin²β = 4ab/(a+b)²` where two sines meet), and the factor `sin β` becomes
+//! `sin β/ρ = 2/(a + b)` or `sin β·ρ = 2ab/(a + b)` as the pair needs. After `X_lᵀ` the
+//! registers of odd `m` carry `ρ`, and the α step's `w_α^m·p^{−⌈m/2⌉}` (`ρ^{−1}e^{imα}` for
+//! odd `m`) cancels it. So the angles cost two divisions (`1/p`, `1/(a+b)`), which overlap,
+//! and the first band operation waits for neither: the γ powers are applied as they are
+//! and scaled by `(1, 1/p, 1/p², 1/p³)` after the z-rotation. Measured against the square
+//! root and division of the scalar path, and the branch-free selects that first replaced
+//! them, this is what makes `L = 3` faster than the scalar code.
+//!
+//! Range: `a` or `b` may be tiny (`β` next to π or 0). A half with squared norm below
+//! `2^-20` is scaled by `2^20` (exactly, `ρ` with it, the sine factors compensated), so that
+//! `|w^m|` stays within `2^±84` for `m ≤ 7`; below `2^-60` its phase is rounding noise (it
+//! enters through terms of size `√a < 2^-30`) and it is replaced by `1`, its sine factors by
+//! 0. That case analysis sits behind one branch that is predicted not taken and that no
+//! value waits for (`Halves::rescaled`, `#[cold]`).
+//!
+//! Accuracy: fewer roundings than the scalar path (no root, no `1/√x`): the f32 coefficient
+//! error relative to `‖a‖` over 2 000 random rotations is 7.2e-7 / 1.1e-6 / 1.6e-6 at
+//! `L = 3 / 5 / 7`, against 1.0e-6 / 1.5e-6 / 2.2e-6 by the scalar ZXZXZ
+//! (`tests/rotation.rs`, `f32_zxzxz_at_every_band_limit_and_near_the_poles`, bounds it by
+//! `4(L+1)ε` including the poles and both branches).
+//!
+//! ## Why intrinsics
+//!
+//! The scalar code of `zxzxz.rs` leaves LLVM's SLP vectoriser to pack the blocks into
+//! registers, which it does with many shuffles (1 426 instructions per `L = 5` rotation);
+//! portable lane arrays are re-packed the same way. `core::arch` vectors are not re-packed.
+//! The intrinsics are safe functions with `#[target_feature(enable = "sse2")]` (Rust 1.87);
+//! the one `unsafe` is the call into them from code without that attribute, sound because
+//! the module is compiled only where SSE2 is enabled (`cfg(target_feature = "sse2")`, every
+//! x86-64 target). The kernel's band functions carry a const parameter `N = (L+1)²` so
+//! that each band limit has its own copy, inlined into its one caller: shared copies took
+//! the angles through memory and were 25 % slower. Other targets (AArch64 NEON, WebAssembly
+//! SIMD, Cortex-M, RISC-V) run the scalar ZXZXZ of `zxzxz.rs`.
+
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+mod kernel {
+    use core::arch::x86_64::{
+        __m128, _mm_add_ps, _mm_cvtss_f32, _mm_movehl_ps, _mm_movelh_ps, _mm_mul_ps, _mm_set1_ps,
+        _mm_setr_ps, _mm_shuffle_ps, _mm_sub_ps, _mm_unpackhi_ps, _mm_unpacklo_ps,
+    };
+
+    use super::MAX_L;
+    use crate::generated::zxzxz::table_f32;
+    use crate::rotation::zxzxz::{half_angles, layout, swap, Powers};
+    use crate::{Real, Sh};
+
+    type V = __m128;
+    /// Per output class `c`, per xor-shift `k`, the 4 lanes of the diagonal.
+    type Diagonals = [[[f32; 4]; 4]; 4];
+
+    /// Band `l`'s index `n = l + m` held in lane `j` of class `c`, or `None` for a zero lane.
+    const fn index(l: usize, c: usize, j: usize) -> Option<usize> {
+        let am = (l + c) % 2 + 2 * j;
+        if am > l || (c >= 2 && am == 0) {
+            None
+        } else if c < 2 {
+            Some(l + am)
+        } else {
+            Some(l - am)
+        }
+    }
+
+    /// `X_l` dense (`(2l+1)²` of the 15×15 entries used), expanded from the stored blocks in
+    /// their order (output class by class, rows and columns ascending within a class).
+    const fn dense(l: usize) -> [[f32; 2 * MAX_L + 1]; 2 * MAX_L + 1] {
+        let mut x = [[0.0; 2 * MAX_L + 1]; 2 * MAX_L + 1];
+        let t = table_f32(l);
+        let lay = layout(l);
+        let mut k = 0;
+        let mut co = 0;
+        while co < 4 {
+            let ci = swap(co);
+            let mut r = lay.off[co];
+            while r < lay.off[co + 1] {
+                let mut c = lay.off[ci];
+                while c < lay.off[ci + 1] {
+                    x[lay.ord[r]][lay.ord[c]] = t[k];
+                    k += 1;
+                    c += 1;
+                }
+                r += 1;
+            }
+            co += 1;
+        }
+        x
+    }
+
+    /// The xor-diagonals of `X_l` (`transpose`: of `X_lᵀ`), module docs.
+    const fn diagonals(l: usize, transpose: bool) -> Diagonals {
+        let x = dense(l);
+        let mut d = [[[0.0; 4]; 4]; 4];
+        let mut co = 0;
+        while co < 4 {
+            let mut k = 0;
+            while k < 4 {
+                let mut i = 0;
+                while i < 4 {
+                    if let (Some(no), Some(ni)) = (index(l, co, i), index(l, swap(co), i ^ k)) {
+                        d[co][k][i] = if transpose { x[ni][no] } else { x[no][ni] };
+                    }
+                    i += 1;
+                }
+                k += 1;
+            }
+            co += 1;
+        }
+        d
+    }
+
+    /// Which diagonals have a non-zero entry.
+    const fn used(d: &Diagonals) -> [[bool; 4]; 4] {
+        let mut u = [[false; 4]; 4];
+        let mut co = 0;
+        while co < 4 {
+            let mut k = 0;
+            while k < 4 {
+                let mut i = 0;
+                while i < 4 {
+                    u[co][k] |= d[co][k][i] != 0.0;
+                    i += 1;
+                }
+                k += 1;
+            }
+            co += 1;
+        }
+        u
+    }
+
+    /// Band `L`'s constant tables.
+    struct Band<const L: usize>;
+
+    /// A band's (or the band pair's) block diagonals and which of them are used.
+    struct Tables {
+        x: Diagonals,
+        xt: Diagonals,
+        x_used: [[bool; 4]; 4],
+        xt_used: [[bool; 4]; 4],
+    }
+
+    const fn tables(x: Diagonals, xt: Diagonals) -> Tables {
+        Tables {
+            x,
+            xt,
+            x_used: used(&x),
+            xt_used: used(&xt),
+        }
+    }
+
+    /// Lanes 0–1 of `a` then lanes 0–1 of `b`, per class and diagonal: bands 2 and 3 in one
+    /// register set (their classes have at most two members, and only the diagonals 0 and
+    /// 1, which keep lane pairs apart, are used).
+    const fn pair(a: Diagonals, b: Diagonals) -> Diagonals {
+        let mut d = [[[0.0; 4]; 4]; 4];
+        let mut c = 0;
+        while c < 4 {
+            let mut k = 0;
+            while k < 4 {
+                d[c][k] = [a[c][k][0], a[c][k][1], b[c][k][0], b[c][k][1]];
+                k += 1;
+            }
+            c += 1;
+        }
+        d
+    }
+
+    impl<const L: usize> Band<L> {
+        const T: Tables = tables(diagonals(L, false), diagonals(L, true));
+    }
+
+    /// Whether `d` lives in lanes 0–1 and diagonals 0–1 only (what [`pair`] assumes).
+    const fn two_lanes(d: &Diagonals) -> bool {
+        let mut ok = true;
+        let mut c = 0;
+        while c < 4 {
+            let mut k = 0;
+            while k < 4 {
+                let mut i = 0;
+                while i < 4 {
+                    ok &= (k < 2 && i < 2) || d[c][k][i] == 0.0;
+                    i += 1;
+                }
+                k += 1;
+            }
+            c += 1;
+        }
+        ok
+    }
+
+    const _: () = assert!(
+        two_lanes(&diagonals(2, false))
+            && two_lanes(&diagonals(2, true))
+            && two_lanes(&diagonals(3, false))
+            && two_lanes(&diagonals(3, true))
+    );
+
+    /// Bands 2 and 3 side by side.
+    const PAIR: Tables = tables(
+        pair(diagonals(2, false), diagonals(3, false)),
+        pair(diagonals(2, true), diagonals(3, true)),
+    );
+
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn vector(a: [f32; 4]) -> V {
+        _mm_setr_ps(a[0], a[1], a[2], a[3])
+    }
+
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn lanes(v: V) -> [f32; 4] {
+        [
+            _mm_cvtss_f32(v),
+            _mm_cvtss_f32(_mm_shuffle_ps::<0b01>(v, v)),
+            _mm_cvtss_f32(_mm_movehl_ps(v, v)),
+            _mm_cvtss_f32(_mm_shuffle_ps::<0b11>(v, v)),
+        ]
+    }
+
+    /// `Σ_k d_k ⊙ x[j ⊕ k]` over the used diagonals; the sum starts at `−0`, which the
+    /// compiler folds away (`−0 + t = t` exactly).
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn block(d: &[[f32; 4]; 4], u: &[bool; 4], x: V) -> V {
+        let mut acc = _mm_set1_ps(-0.0);
+        if u[0] {
+            acc = _mm_add_ps(acc, _mm_mul_ps(vector(d[0]), x));
+        }
+        if u[1] {
+            let s = _mm_shuffle_ps::<0b10_11_00_01>(x, x);
+            acc = _mm_add_ps(acc, _mm_mul_ps(vector(d[1]), s));
+        }
+        if u[2] {
+            let s = _mm_shuffle_ps::<0b01_00_11_10>(x, x);
+            acc = _mm_add_ps(acc, _mm_mul_ps(vector(d[2]), s));
+        }
+        if u[3] {
+            let s = _mm_shuffle_ps::<0b00_01_10_11>(x, x);
+            acc = _mm_add_ps(acc, _mm_mul_ps(vector(d[3]), s));
+        }
+        acc
+    }
+
+    /// `X v` (or `Xᵀ v`) in the class layout: class `c` from class `swap(c)`.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn product(d: &Diagonals, u: &[[bool; 4]; 4], v: &[V; 4]) -> [V; 4] {
+        [
+            block(&d[0], &u[0], v[0]),
+            block(&d[1], &u[1], v[2]),
+            block(&d[2], &u[2], v[1]),
+            block(&d[3], &u[3], v[3]),
+        ]
+    }
+
+    /// `cos mθ` and `sin mθ` in lanes: `m = 2j` (even) and `m = 2j + 1` (odd).
+    struct Angle {
+        even: (V, V),
+        odd: (V, V),
+    }
+
+    impl Angle {
+        /// From the powers `w^m` of an unnormalised `w` (`p.c[m − 1] + i·p.s[m − 1]`, zero
+        /// above the band limit), each lane scaled by `even` (`m = 2j`) or `odd`
+        /// (`m = 2j + 1`).
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn new(p: &Powers<f32>, even: V, odd: V) -> Self {
+            let (c, s) = (&p.c, &p.s);
+            let e = |x: V| _mm_mul_ps(x, even);
+            let o = |x: V| _mm_mul_ps(x, odd);
+            Self {
+                even: (
+                    e(_mm_setr_ps(1.0, c[1], c[3], c[5])),
+                    e(_mm_setr_ps(0.0, s[1], s[3], s[5])),
+                ),
+                odd: (
+                    o(_mm_setr_ps(c[0], c[2], c[4], c[6])),
+                    o(_mm_setr_ps(s[0], s[2], s[4], s[6])),
+                ),
+            }
+        }
+
+        /// `Z_L(θ) v`: classes `0, 2` hold `|m| ≡ L`, classes `1, 3` the other parity.
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn rotate<const L: usize>(&self, v: [V; 4]) -> [V; 4] {
+            let (a, b) = if L.is_multiple_of(2) {
+                (self.even, self.odd)
+            } else {
+                (self.odd, self.even)
+            };
+            let (p0, q0) = turn(a, v[0], v[2]);
+            let (p1, q1) = turn(b, v[1], v[3]);
+            [p0, p1, q0, q1]
+        }
+    }
+
+    /// `(p, q) ↦ (p c − q s, p s + q c)` lane by lane.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn turn((c, s): (V, V), p: V, q: V) -> (V, V) {
+        (
+            _mm_sub_ps(_mm_mul_ps(p, c), _mm_mul_ps(q, s)),
+            _mm_add_ps(_mm_mul_ps(p, s), _mm_mul_ps(q, c)),
+        )
+    }
+
+    /// The β z-rotation: `cos mβ` and `sin mβ` split as `ŝ_m·sin β` with the factor `sin β`
+    /// taken as `sin β / ρ` (`lo`) or `sin β · ρ` (`hi`), per lane of even and odd `m`.
+    struct Tilt {
+        even: (V, V, V),
+        odd: (V, V, V),
+    }
+
+    impl Tilt {
+        /// `(cos mβ, ŝ_m)` by the log-depth products of [`Powers`], written for
+        /// `e^{imβ} = cos mβ + i·ŝ_m·sin β` so that only `sin²β` enters: `cos = c_a c_b −
+        /// sin²β·ŝ_a ŝ_b`, `ŝ = c_a ŝ_b + ŝ_a c_b`, from `c_1 = cos β`, `ŝ_1 = 1`.
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn new(cb: f32, sb2: f32, lo: f32, hi: f32, lmax: usize) -> Self {
+            let (mut c, mut s) = ([0.0f32; MAX_L + 1], [0.0f32; MAX_L + 1]);
+            (c[0], s[0]) = (cb, 1.0);
+            let mut i = 1;
+            while i < lmax && i < MAX_L {
+                let (a, b) = (i.div_ceil(2) - 1, i - i.div_ceil(2));
+                c[i] = c[a] * c[b] - sb2 * (s[a] * s[b]);
+                s[i] = c[a] * s[b] + s[a] * c[b];
+                i += 1;
+            }
+            let (lo, hi) = (_mm_set1_ps(lo), _mm_set1_ps(hi));
+            let ce = _mm_setr_ps(1.0, c[1], c[3], c[5]);
+            let se = _mm_setr_ps(0.0, s[1], s[3], s[5]);
+            let co = _mm_setr_ps(c[0], c[2], c[4], c[6]);
+            let so = _mm_setr_ps(s[0], s[2], s[4], s[6]);
+            Self {
+                even: (ce, _mm_mul_ps(se, lo), _mm_mul_ps(se, hi)),
+                odd: (co, _mm_mul_ps(so, lo), _mm_mul_ps(so, hi)),
+            }
+        }
+
+        /// `Z_L(β) v` on the scaled layout (module docs): in each pair `(v_m, v_−m)` one
+        /// member carries the factor `ρ`, the second of the pair for even `L`, the first for
+        /// odd `L`.
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn rotate<const L: usize>(&self, v: [V; 4]) -> [V; 4] {
+            let (a, b) = if L.is_multiple_of(2) {
+                (self.even, self.odd)
+            } else {
+                (self.odd, self.even)
+            };
+            let turn = |(c, lo, hi): (V, V, V), p: V, q: V| {
+                let (sp, sq) = if L.is_multiple_of(2) {
+                    (lo, hi)
+                } else {
+                    (hi, lo)
+                };
+                (
+                    _mm_sub_ps(_mm_mul_ps(p, c), _mm_mul_ps(q, sp)),
+                    _mm_add_ps(_mm_mul_ps(p, sq), _mm_mul_ps(q, c)),
+                )
+            };
+            let (p0, q0) = turn(a, v[0], v[2]);
+            let (p1, q1) = turn(b, v[1], v[3]);
+            [p0, p1, q0, q1]
+        }
+    }
+
+    // 2^20, 2^-20, 2^-60: exact scalings and thresholds of the half angles' squared norms.
+    const UP: f32 = 1_048_576.0;
+    const DOWN: f32 = 1.0 / UP;
+    const TINY: f32 = DOWN * DOWN * DOWN;
+
+    /// The half angles as the powers below use them: `u, v`, their squared norms `a₁, b₁`,
+    /// and the scales `s_u s_v` and `1/(s_u s_v)` applied to them.
+    struct Halves {
+        u: (f32, f32),
+        v: (f32, f32),
+        ab1: (f32, f32),
+        susv: f32,
+        dudv: f32,
+    }
+
+    impl Halves {
+        /// `a + b ∈ [4, 16]`, so at most one of them is small. A half with `a < 2^-20` is
+        /// scaled by `s = 2^20` (exactly), so that every power of `w` below stays in the
+        /// normal range; below `2^-60` its phase is rounding noise (it enters only through
+        /// terms of size `√a < 2^-30`) and it is replaced by `1`, its sine factors by 0.
+        #[cold]
+        #[inline(never)]
+        fn rescaled(u0: f32, u1: f32, v0: f32, v1: f32, a: f32, b: f32) -> Self {
+            let scale = |x0: f32, x1: f32, n: f32| {
+                if n < TINY {
+                    ((1.0, 0.0), 1.0, 0.0, 0.0)
+                } else if n < DOWN {
+                    ((x0 * UP, x1 * UP), n * (UP * UP), UP, DOWN)
+                } else {
+                    ((x0, x1), n, 1.0, 1.0)
+                }
+            };
+            let (u, a1, su, du) = scale(u0, u1, a);
+            let (v, b1, sv, dv) = scale(v0, v1, b);
+            Self {
+                u,
+                v,
+                ab1: (a1, b1),
+                susv: su * sv,
+                dudv: du * dv,
+            }
+        }
+    }
+
+    /// The three z-rotations of one rotation.
+    pub(super) struct Euler {
+        alpha: Angle,
+        beta: Tilt,
+        /// The powers of `w = ρ e^{iγ}` as they are, and `(1, 1/ρ², 1/ρ⁴, 1/ρ⁶)`, applied
+        /// after the z-rotation: the division is then off the path to it.
+        gamma: Angle,
+        gamma_scale: V,
+    }
+
+    impl Euler {
+        /// The three z-rotations of `r` without a square root (module docs).
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn new<const N: usize>(r: &[[f32; 3]; 3]) -> Self {
+            // Generic in `N = (L+1)²` so that each band limit has its own copy, inlined.
+            let lmax = Sh::<f32, N>::L;
+            let ((u0, u1), (v0, v1)) = half_angles(r);
+            let (a, b) = (u0 * u0 + u1 * u1, v0 * v0 + v1 * v1);
+            // `a + b ∈ [4, 16]`. A half below 2^-20 is scaled by 2^20 so that every power
+            // below stays in range; below 2^-60 its phase is rounding noise (it enters only
+            // through terms of size `√a` or `√b`, under 2^-31) and it is replaced by 1.
+            // The common case as it is; the rare one (a half below 2^-20) behind a branch that
+            // is predicted not taken and whose outcome nothing waits for (selects in the common
+            // path cost 15 % at `L = 3`). `(s_u s_v, 1/(s_u s_v))` are zero where a half was
+            // replaced, and so are the sine factors.
+            let mut h = Halves {
+                u: (u0, u1),
+                v: (v0, v1),
+                ab1: (a, b),
+                susv: 1.0,
+                dudv: 1.0,
+            };
+            if (a < DOWN) | (b < DOWN) {
+                h = Halves::rescaled(u0, u1, v0, v1, a, b);
+            }
+            let Halves {
+                u: (u0, u1),
+                v: (v0, v1),
+                ab1: (a1, b1),
+                susv,
+                dudv,
+            } = h;
+            // `w = u v̄ = ρ e^{iγ}`, `u v = ρ e^{iα}`, `ρ² = p`.
+            let p = a1 * b1;
+            let (q, ih) = (1.0 / p, 1.0 / (a + b));
+            let gamma = Powers::new(u0 * v0 + u1 * v1, u1 * v0 - u0 * v1, lmax);
+            let alpha = Powers::new(u0 * v0 - u1 * v1, u0 * v1 + u1 * v0, lmax);
+            let (q2, q3) = (q * q, q * q * q);
+            let qe = _mm_setr_ps(1.0, q, q2, q3);
+            let qo = _mm_setr_ps(q, q2, q3, q2 * q2);
+            // sin β = 2√(ab)/(a+b) and ρ = √(ab)·su·sv, so sin β/ρ and sin β·ρ need no root.
+            let (lo, hi) = (2.0 * ih * dudv, 2.0 * ih * (a * b) * susv);
+            let sb2 = 4.0 * (a * b) * (ih * ih);
+            Self {
+                alpha: Angle::new(&alpha, qe, qo),
+                beta: Tilt::new((a - b) * ih, sb2, lo, hi, lmax),
+                gamma: Angle::new(&gamma, _mm_set1_ps(1.0), _mm_set1_ps(1.0)),
+                gamma_scale: qe,
+            }
+        }
+
+        /// `D_L v` in the class layout with the tables `t`. (`N`, the band limit's `(L+1)²`,
+        /// only makes each band limit's copy its own, so that it is inlined into its one
+        /// caller: a shared copy takes the angles through memory.)
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn run<const L: usize, const N: usize>(&self, t: &Tables, v: [V; 4]) -> [V; 4] {
+            let v = self.gamma.rotate::<L>(v);
+            let k = self.gamma_scale;
+            let v = [
+                _mm_mul_ps(v[0], k),
+                _mm_mul_ps(v[1], k),
+                _mm_mul_ps(v[2], k),
+                _mm_mul_ps(v[3], k),
+            ];
+            let v = product(&t.x, &t.x_used, &v);
+            let v = self.beta.rotate::<L>(v);
+            let v = product(&t.xt, &t.xt_used, &v);
+            self.alpha.rotate::<L>(v)
+        }
+
+        /// Band `L` (`W = 2L + 1` coefficients) of `g` from band `L` of `f`.
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn band<const L: usize, const W: usize, const N: usize>(
+            &self,
+            f: &[f32; W],
+            g: &mut [f32; W],
+        ) {
+            store::<L, W>(self.run::<L, N>(&Band::<L>::T, load::<L, W>(f)), g);
+        }
+
+        /// The angles of bands 2 and 3 side by side (lanes 0–1 and 2–3), as a band of even
+        /// `L` sees them: the pair `(v_m, v_−m)` of classes 0 and 2 is even `m` in band 2 and
+        /// odd `m` in band 3, and in band 3 the other member of each pair carries `ρ`.
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn paired<const N: usize>(&self) -> Self {
+            let lh = |a: V, b: V| _mm_movelh_ps(a, b);
+            let angle = |x: &Angle| Angle {
+                even: (lh(x.even.0, x.odd.0), lh(x.even.1, x.odd.1)),
+                odd: (lh(x.odd.0, x.even.0), lh(x.odd.1, x.even.1)),
+            };
+            let (e, o) = (self.beta.even, self.beta.odd);
+            Self {
+                alpha: angle(&self.alpha),
+                beta: Tilt {
+                    even: (lh(e.0, o.0), lh(e.1, o.2), lh(e.2, o.1)),
+                    odd: (lh(o.0, e.0), lh(o.1, e.2), lh(o.2, e.1)),
+                },
+                gamma: angle(&self.gamma),
+                gamma_scale: lh(self.gamma_scale, self.gamma_scale),
+            }
+        }
+
+        /// Bands 2 and 3 at once, `self` from [`Euler::paired`]: half the register work of
+        /// two passes, their classes filling only two lanes each.
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn pair<const N: usize>(
+            &self,
+            f2: &[f32; 5],
+            g2: &mut [f32; 5],
+            f3: &[f32; 7],
+            g3: &mut [f32; 7],
+        ) {
+            let (a, b) = (load::<2, 5>(f2), load::<3, 7>(f3));
+            let lh = |i: usize| _mm_movelh_ps(a[i], b[i]);
+            let v = self.run::<2, N>(&PAIR, [lh(0), lh(1), lh(2), lh(3)]);
+            let hl = |i: usize| _mm_movehl_ps(v[i], v[i]);
+            store::<2, 5>(v, g2);
+            store::<3, 7>([hl(0), hl(1), hl(2), hl(3)], g3);
+        }
+    }
+
+    /// Band `L` into the class layout: eight contiguous coefficients on either side of
+    /// `m = 0` (zero outside the band) and one shuffle per class picking every other one.
+    /// Lane 0 of the even negative class (`m = 0`, no partner) gets `f_{L,0}` rather than
+    /// zero, one shuffle less: the z-rotations leave that lane's partner alone (`sin 0 = 0`)
+    /// and the block diagonals are zero wherever it enters, so it never reaches an output.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn load<const L: usize, const W: usize>(f: &[f32; W]) -> [V; 4] {
+        let at = |n: usize| f.get(n).copied().unwrap_or(0.0);
+        let four = |n: usize| {
+            let at = |i: usize| at(n.wrapping_add(i));
+            vector([at(0), at(1), at(2), at(3)])
+        };
+        // Indices below 0 wrap to huge values, which `at` reads as zero.
+        let (up0, up1) = (four(L), four(L + 4));
+        let (lo0, lo1) = (four(L.wrapping_sub(3)), four(L.wrapping_sub(7)));
+        let even_up = _mm_shuffle_ps::<0x88>(up0, up1); // m = 0, 2, 4, 6
+        let odd_up = _mm_shuffle_ps::<0xDD>(up0, up1); // m = 1, 3, 5, 7
+        let even_lo = _mm_shuffle_ps::<0x77>(lo0, lo1); // m = (0), −2, −4, −6
+        let odd_lo = _mm_shuffle_ps::<0x22>(lo0, lo1); // m = −1, −3, −5, −7
+        if L.is_multiple_of(2) {
+            [even_up, odd_up, even_lo, odd_lo]
+        } else {
+            [odd_up, even_up, odd_lo, even_lo]
+        }
+    }
+
+    /// The inverse of [`load`]: interleave the parities back into runs of ascending `|m|`
+    /// and write the lanes that fall inside the band.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn store<const L: usize, const W: usize>(v: [V; 4], g: &mut [f32; W]) {
+        let [even_up, odd_up, even_lo, odd_lo] = if L.is_multiple_of(2) {
+            v
+        } else {
+            [v[1], v[0], v[3], v[2]]
+        };
+        let mut put = |n: usize, x: V| {
+            for (i, y) in lanes(x).into_iter().enumerate() {
+                // Indices below 0 wrap to huge values and are skipped like those above.
+                if let Some(o) = g.get_mut(n.wrapping_add(i)) {
+                    *o = y;
+                }
+            }
+        };
+        let rev = |x: V| _mm_shuffle_ps::<0b00_01_10_11>(x, x);
+        // The negative runs first, reversed to ascending `n` (`m = −7…−4` and `−3…0`): their
+        // `m = 0` lane is the padding, overwritten by the positive run after it.
+        put(L.wrapping_sub(7), rev(_mm_unpackhi_ps(even_lo, odd_lo)));
+        put(L.wrapping_sub(3), rev(_mm_unpacklo_ps(even_lo, odd_lo)));
+        put(L, _mm_unpacklo_ps(even_up, odd_up));
+        put(L + 4, _mm_unpackhi_ps(even_up, odd_up));
+    }
+
+    /// Band `L` (`W = 2L + 1` coefficients, from `L²`) of a channel as an `f32` array: `None`
+    /// for another `T`.
+    #[inline]
+    fn view<T: Real, const L: usize, const W: usize>(f: &[T]) -> Option<&[f32; W]> {
+        T::as_f32s(f)?.get(L * L..L * L + W)?.try_into().ok()
+    }
+
+    /// [`view`], mutable.
+    #[inline]
+    fn view_mut<T: Real, const L: usize, const W: usize>(f: &mut [T]) -> Option<&mut [f32; W]> {
+        T::as_f32s_mut(f)?
+            .get_mut(L * L..L * L + W)?
+            .try_into()
+            .ok()
+    }
+
+    /// Band `L` of every channel through [`Euler::band`] (`f32` only: for another `T` the
+    /// views are `None` and nothing is written).
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn bands<const L: usize, const W: usize, T: Real, const N: usize, const C: usize>(
+        e: &Euler,
+        f: &[Sh<T, N>; C],
+        g: &mut [Sh<T, N>; C],
+    ) {
+        for (fc, gc) in f.iter().zip(g.iter_mut()) {
+            let src = view::<T, L, W>(&fc.coeffs);
+            if let (Some(src), Some(dst)) = (src, view_mut::<T, L, W>(&mut gc.coeffs)) {
+                e.band::<L, W, N>(src, dst);
+            }
+        }
+    }
+
+    /// Bands 2 and 3 of every channel through [`Euler::pair`].
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn pairs<T: Real, const N: usize, const C: usize>(
+        e: &Euler,
+        f: &[Sh<T, N>; C],
+        g: &mut [Sh<T, N>; C],
+    ) {
+        let e = e.paired::<N>();
+        for (fc, gc) in f.iter().zip(g.iter_mut()) {
+            let (f2, f3) = (view::<T, 2, 5>(&fc.coeffs), view::<T, 3, 7>(&fc.coeffs));
+            let (lo, hi) = gc.coeffs.split_at_mut(9.min(N));
+            if let (Some(f2), Some(f3), Some(g2), Some(g3)) = (
+                f2,
+                f3,
+                view_mut::<T, 2, 5>(lo),
+                T::as_f32s_mut(hi).and_then(|h| h.get_mut(..7)?.try_into().ok()),
+            ) {
+                e.pair::<N>(f2, g2, f3, g3);
+            }
+        }
+    }
+
+    /// Bands `2..=L` of every channel `g[c]` from `f[c]`.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    pub(super) fn rotate<T: Real, const N: usize, const C: usize>(
+        r: &[[f32; 3]; 3],
+        f: &[Sh<T, N>; C],
+        g: &mut [Sh<T, N>; C],
+    ) {
+        let lmax = Sh::<T, N>::L;
+        // One function per band limit, called once: everything inlines and folds.
+        let e = Euler::new::<N>(r);
+        if lmax >= 3 {
+            pairs::<T, N, C>(&e, f, g);
+        } else if lmax >= 2 {
+            bands::<2, 5, T, N, C>(&e, f, g);
+        }
+        if lmax >= 4 {
+            bands::<4, 9, T, N, C>(&e, f, g);
+        }
+        if lmax >= 5 {
+            bands::<5, 11, T, N, C>(&e, f, g);
+        }
+        if lmax >= 6 {
+            bands::<6, 13, T, N, C>(&e, f, g);
+        }
+        if lmax >= 7 {
+            bands::<7, 15, T, N, C>(&e, f, g);
+        }
+    }
+}
+
+use crate::{Real, Sh};
+
+/// The largest band limit of the kernel (a parity class of band 7 has 4 members, one
+/// register).
+pub(crate) const MAX_L: usize = 7;
+
+/// Whether [`rotate`] handles band limit `lmax` in precision `T` on this target (folds to a
+/// constant).
+#[inline(always)]
+pub(crate) fn handles<T: Real>(lmax: usize) -> bool {
+    cfg!(all(target_arch = "x86_64", target_feature = "sse2"))
+        && T::MANTISSA_DIGITS == f32::MANTISSA_DIGITS
+        && (2..=MAX_L).contains(&lmax)
+}
+
+/// Bands `2..=L` of every channel of `g` from `f` by the kernel, where [`handles`] says so
+/// (otherwise nothing is written).
+#[inline(always)]
+pub(crate) fn rotate<T: Real, const N: usize, const C: usize>(
+    m: &[[T; 3]; 3],
+    f: &[Sh<T, N>; C],
+    g: &mut [Sh<T, N>; C],
+) {
+    let lmax = Sh::<T, N>::L;
+    if !handles::<T>(lmax) {
+        return;
+    }
+    let mut r = [[0.0f32; 3]; 3];
+    for (ro, ri) in r.iter_mut().zip(m) {
+        for (o, &v) in ro.iter_mut().zip(ri) {
+            *o = v.to_f64() as f32;
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    // SAFETY: the kernel's only requirement is SSE2, which this `cfg` guarantees (it is part
+    // of every x86-64 target); `target_feature` functions are unsafe to call only because the
+    // compiler cannot see that from a function without the attribute.
+    #[allow(unsafe_code)]
+    unsafe {
+        kernel::rotate(&r, f, g);
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    let _ = (r, f, g);
+}
