@@ -143,9 +143,9 @@ fn qmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
 fn f32_zxzxz_at_every_band_limit_and_near_the_poles() {
     // Every f32 band limit of the ZXZXZ default (`L = 3…7` take the x86-64 register kernel,
     // `L = 2` by name), against the f64 sampling method with the unrounded matrix, on random
-    // rotations and on `R_z(φ₁) R_x(β) R_z(φ₂)` with `β` next to 0 and π: `β = 1e-6` and
-    // `π − 1e-6` put a half-angle norm below 2^-20 (the rescaled branch), `β = 1e-12` below
-    // 2^-60 (the replaced one), `β = 0` and `π` are exact. Coefficient error relative to
+    // rotations and on `R_z(φ₁) R_x(β) R_z(φ₂)` with `β` next to 0 and π: `β = 1e-3, 1e-6` and
+    // their complements put a half-angle norm below 1 (the rescaled branch), `β = 1e-12`
+    // below 2^-60 (the replaced one), `β = 0` and `π` are exact. Coefficient error relative to
     // `‖a‖`, bound `4(L+1)·ε₃₂`: matrix rounding moves `D_l` by about `l·ε`, the powers
     // `e^{imθ}` carry up to `m` roundings and each of the five orthogonal stages about one
     // (L2 norm of the error; the worst seen over 2 000 random rotations is 1.6e-6 at `L = 7`,
@@ -162,11 +162,16 @@ fn f32_zxzxz_at_every_band_limit_and_near_the_poles() {
             qs.push(qmul(qmul(z(p1), x), z(p2)));
         }
         let mut worst: f64 = 0.0;
-        for q in qs {
+        // Three coefficient scales per rotation: intermediates must neither overflow for huge
+        // coefficients nor lose bits to underflow for tiny ones (`2^±100`, well inside f32's
+        // range; the carried `ρ` stays in `[√3, 8]`).
+        let scales = [1.0, 2f32.powi(100), 2f32.powi(-100)];
+        for (q, scale) in qs.iter().flat_map(|&q| scales.map(|s| (q, s))) {
             let rm = quat_matrix(q);
             let r32 = Rotation::<f32>::from_matrix(rm.map(|row| row.map(|v| v as f32))).unwrap();
-            let f32v =
-                Sh::<f32, N>::from_array(core::array::from_fn(|_| rng.uniform() as f32 - 0.5));
+            let f32v = Sh::<f32, N>::from_array(core::array::from_fn(|_| {
+                (rng.uniform() as f32 - 0.5) * scale
+            }));
             let f = f32v.cast::<f64>();
             let reference = rotation(q).rotate_sampling(&[f])[0];
             for g32 in [r32.rotate(&f32v), r32.rotate_zxzxz(&[f32v])[0]] {

@@ -37,18 +37,19 @@
 //! with `sin²β = 4ab/(a+b)²` where two sines meet), and the factor `sin β` becomes
 //! `sin β/ρ = 2/(a + b)` or `sin β·ρ = 2ab/(a + b)` as the pair needs. After `X_lᵀ` the
 //! registers of odd `m` carry `ρ`, and the α step's `w_α^m·p^{−⌈m/2⌉}` (`ρ^{−1}e^{imα}` for
-//! odd `m`) cancels it. So the angles cost two divisions (`1/p`, `1/(a+b)`), which overlap,
-//! and the first band operation waits for neither: the γ powers are applied as they are
-//! and scaled by `(1, 1/p, 1/p², 1/p³)` after the z-rotation. Measured against the square
-//! root and division of the scalar path, and the branch-free selects that first replaced
-//! them, this is what makes `L = 3` faster than the scalar code.
+//! odd `m`) cancels it. So the angles cost two divisions (`1/p`, `1/(a+b)`), which overlap
+//! each other and the powers of `w`, instead of a square root and a division in series.
 //!
-//! Range: `a` or `b` may be tiny (`β` next to π or 0). A half with squared norm below
-//! `2^-20` is scaled by `2^20` (exactly, `ρ` with it, the sine factors compensated), so that
-//! `|w^m|` stays within `2^±84` for `m ≤ 7`; below `2^-60` its phase is rounding noise (it
+//! Range: the band carries `ρ` on half its registers, so `ρ` must not be small, or tiny
+//! and subnormal coefficients lose bits (fuzzing found 2^9 lost at `ρ ≈ 2^-9`), nor large,
+//! or huge ones overflow. `a + b ∈ [4, 16]`; a half with squared norm below 1 (`β` below
+//! about 30–60°, or near π) is scaled by a power of two to `[1, 4)` (exactly, the sine factors
+//! compensated), so `ρ ∈ [√3, 8]` always; below `2^-60` its phase is rounding noise (it
 //! enters through terms of size `√a < 2^-30`) and it is replaced by `1`, its sine factors by
-//! 0. That case analysis sits behind one branch that is predicted not taken and that no
-//! value waits for (`Halves::rescaled`, `#[cold]`).
+//! 0. That case analysis is one branch around a `#[cold]` call (`Halves::rescaled`), which
+//! no value waits for when it is not taken; selects in the common path instead cost 15 % at
+//! `L = 3`, and the taken branch about 4 % on a mix of rotations. The γ powers are
+//! normalised before they meet the coefficients (`|w^m|` itself spans `2^±21`).
 //!
 //! Accuracy: fewer roundings than the scalar path (no root, no `1/√x`): the f32 coefficient
 //! error relative to `‖a‖` over 2 000 random rotations is 7.2e-7 / 1.1e-6 / 1.6e-6 at
@@ -404,10 +405,10 @@ mod kernel {
         }
     }
 
-    // 2^20, 2^-20, 2^-60: exact scalings and thresholds of the half angles' squared norms.
-    const UP: f32 = 1_048_576.0;
-    const DOWN: f32 = 1.0 / UP;
-    const TINY: f32 = DOWN * DOWN * DOWN;
+    // Thresholds of the half angles' squared norms: below `DOWN` a half is rescaled, below
+    // `TINY` (2^-60) replaced (module docs, range).
+    const DOWN: f32 = 1.0;
+    const TINY: f32 = 8.673_617e-19;
 
     /// The half angles as the powers below use them: `u, v`, their squared norms `a₁, b₁`,
     /// and the scales `s_u s_v` and `1/(s_u s_v)` applied to them.
@@ -420,10 +421,11 @@ mod kernel {
     }
 
     impl Halves {
-        /// `a + b ∈ [4, 16]`, so at most one of them is small. A half with `a < 2^-20` is
-        /// scaled by `s = 2^20` (exactly), so that every power of `w` below stays in the
-        /// normal range; below `2^-60` its phase is rounding noise (it enters only through
-        /// terms of size `√a < 2^-30`) and it is replaced by `1`, its sine factors by 0.
+        /// `a + b ∈ [4, 16]`, so at most one of them is below 1. That half is scaled by a
+        /// power of two `s` (exactly) to `a s² ∈ [1, 4)`, so that `ρ`, which the band
+        /// carries, stays in `[√3, 8]`; below `2^-60` its phase is rounding noise (it enters
+        /// only through terms of size `√a < 2^-30`) and it is replaced by `1`, its sine
+        /// factors by 0.
         #[cold]
         #[inline(never)]
         fn rescaled(u0: f32, u1: f32, v0: f32, v1: f32, a: f32, b: f32) -> Self {
@@ -431,7 +433,10 @@ mod kernel {
                 if n < TINY {
                     ((1.0, 0.0), 1.0, 0.0, 0.0)
                 } else if n < DOWN {
-                    ((x0 * UP, x1 * UP), n * (UP * UP), UP, DOWN)
+                    // `s = 2^k`, `k = −⌊log₂ n / 2⌋`: `n s² ∈ [1, 4)`.
+                    let k = -<f32 as Real>::exponent(n).div_euclid(2);
+                    let (s, d) = (<f32 as Real>::pow2(k), <f32 as Real>::pow2(-k));
+                    ((x0 * s, x1 * s), n * (s * s), s, d)
                 } else {
                     ((x0, x1), n, 1.0, 1.0)
                 }
@@ -452,10 +457,7 @@ mod kernel {
     pub(super) struct Euler {
         alpha: Angle,
         beta: Tilt,
-        /// The powers of `w = ρ e^{iγ}` as they are, and `(1, 1/ρ², 1/ρ⁴, 1/ρ⁶)`, applied
-        /// after the z-rotation: the division is then off the path to it.
         gamma: Angle,
-        gamma_scale: V,
     }
 
     impl Euler {
@@ -467,13 +469,10 @@ mod kernel {
             let lmax = Sh::<f32, N>::L;
             let ((u0, u1), (v0, v1)) = half_angles(r);
             let (a, b) = (u0 * u0 + u1 * u1, v0 * v0 + v1 * v1);
-            // `a + b ∈ [4, 16]`. A half below 2^-20 is scaled by 2^20 so that every power
-            // below stays in range; below 2^-60 its phase is rounding noise (it enters only
-            // through terms of size `√a` or `√b`, under 2^-31) and it is replaced by 1.
-            // The common case as it is; the rare one (a half below 2^-20) behind a branch that
-            // is predicted not taken and whose outcome nothing waits for (selects in the common
-            // path cost 15 % at `L = 3`). `(s_u s_v, 1/(s_u s_v))` are zero where a half was
-            // replaced, and so are the sine factors.
+            // `a + b ∈ [4, 16]` (module docs, range). The common case as it is; a half below 1
+            // behind a branch whose outcome nothing waits for when it is not taken (selects in
+            // the common path cost 15 % at `L = 3`). `(s_u s_v, 1/(s_u s_v))` are zero where a
+            // half was replaced, and so are the sine factors.
             let mut h = Halves {
                 u: (u0, u1),
                 v: (v0, v1),
@@ -505,8 +504,9 @@ mod kernel {
             Self {
                 alpha: Angle::new(&alpha, qe, qo),
                 beta: Tilt::new((a - b) * ih, sb2, lo, hi, lmax),
-                gamma: Angle::new(&gamma, _mm_set1_ps(1.0), _mm_set1_ps(1.0)),
-                gamma_scale: qe,
+                // Scaled before use, not after the z-rotation: unscaled `|w^m| = ρ^m` would
+                // take the coefficients out of range (`ρ⁷` spans 2^±66).
+                gamma: Angle::new(&gamma, qe, qe),
             }
         }
 
@@ -517,13 +517,6 @@ mod kernel {
         #[target_feature(enable = "sse2")]
         fn run<const L: usize, const N: usize>(&self, t: &Tables, v: [V; 4]) -> [V; 4] {
             let v = self.gamma.rotate::<L>(v);
-            let k = self.gamma_scale;
-            let v = [
-                _mm_mul_ps(v[0], k),
-                _mm_mul_ps(v[1], k),
-                _mm_mul_ps(v[2], k),
-                _mm_mul_ps(v[3], k),
-            ];
             let v = product(&t.x, &t.x_used, &v);
             let v = self.beta.rotate::<L>(v);
             let v = product(&t.xt, &t.xt_used, &v);
@@ -560,7 +553,6 @@ mod kernel {
                     odd: (lh(o.0, e.0), lh(o.1, e.2), lh(o.2, e.1)),
                 },
                 gamma: angle(&self.gamma),
-                gamma_scale: lh(self.gamma_scale, self.gamma_scale),
             }
         }
 
