@@ -530,8 +530,7 @@ impl<T: Real> Rotation<T> {
         // zeros saves a memset.
         let mut g = *f;
         self.low_bands(f, &mut g);
-        let from = if method == Method::Zxzxz && zxzxz_sse::handles::<T>(lmax) {
-            zxzxz_sse::rotate(&self.m, f, &mut g);
+        let from = if method == Method::Zxzxz && zxzxz_sse::rotate(&self.m, f, &mut g) {
             lmax + 1
         } else {
             self.stored_bands(

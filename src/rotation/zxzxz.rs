@@ -54,12 +54,12 @@ pub(super) const fn swap(c: usize) -> usize {
 
 /// The indices of band `l` grouped by class (ascending within each), and where each class
 /// starts (`off[c]..off[c + 1]`): the order of the stored blocks.
-pub(super) struct Layout {
-    pub(super) ord: [usize; 2 * MAX_ZX_L + 1],
-    pub(super) off: [usize; 5],
+struct Layout {
+    ord: [usize; 2 * MAX_ZX_L + 1],
+    off: [usize; 5],
 }
 
-pub(super) const fn layout(l: usize) -> Layout {
+const fn layout(l: usize) -> Layout {
     let mut ord = [0; 2 * MAX_ZX_L + 1];
     let mut off = [0; 5];
     let mut k = 0;
@@ -78,17 +78,6 @@ pub(super) const fn layout(l: usize) -> Layout {
     }
     off[4] = k;
     Layout { ord, off }
-}
-
-impl Layout {
-    /// The indices of class `c`.
-    #[inline(always)]
-    fn of(&self, c: usize) -> &[usize] {
-        match (self.off.get(c), self.off.get(c + 1)) {
-            (Some(&a), Some(&b)) => self.ord.get(a..b).unwrap_or(&[]),
-            _ => &[],
-        }
-    }
 }
 
 /// A band vector in the layout of the z-rotations: `z = v_{l,0}`, `p[m−1] = v_{l,m}`,
@@ -149,6 +138,14 @@ pub(super) struct Powers<T> {
 impl<T: Real> Powers<T> {
     #[inline(always)]
     pub(super) fn new(c1: T, s1: T, lmax: usize) -> Self {
+        Self::weighted(c1, s1, T::ONE, lmax)
+    }
+
+    /// The same products for `e^{imθ} = c_m + i·s_m·√k` held as `(c_m, s_m)`: a product's
+    /// real part is `c_a c_b − k·s_a s_b`, so `√k` is never formed (the SSE kernel's
+    /// `sin mβ / sin β` with `k = sin²β`). `k = 1` folds away.
+    #[inline(always)]
+    pub(super) fn weighted(c1: T, s1: T, k: T, lmax: usize) -> Self {
         let mut p = Self {
             c: [T::ZERO; MAX_ZX_L],
             s: [T::ZERO; MAX_ZX_L],
@@ -166,7 +163,7 @@ impl<T: Real> Powers<T> {
             let (a, b) = (i.div_ceil(2) - 1, i - i.div_ceil(2));
             let (ca, sa) = (p.c[a], p.s[a]);
             let (cb, sb) = (p.c[b], p.s[b]);
-            p.c[i] = ca * cb - sa * sb;
+            p.c[i] = ca * cb - k * (sa * sb);
             p.s[i] = ca * sb + sa * cb;
             i += 1;
         }
@@ -346,6 +343,35 @@ pub(crate) fn table<T: Real>(l: usize) -> Option<&'static [T]> {
     tables::table::<T>(l)
 }
 
+/// The most block entries of a stored band, `⌈(2·16+1)²/4⌉`.
+const MAX_BLOCK: usize = (2 * MAX_ZX_L + 1) * (2 * MAX_ZX_L + 1) / 4 + 1;
+
+/// Where band `l`'s stored block entries sit in `X_l`: `(row, column)` of entry `k` in the
+/// stored order (output class by class, rows then columns ascending within a class), and
+/// how many there are. A `const fn`, so the SSE kernel builds its lane tables from it at
+/// compile time; the one walk of the block pattern.
+pub(super) const fn positions(l: usize) -> ([(u8, u8); MAX_BLOCK], usize) {
+    let mut rc = [(0u8, 0u8); MAX_BLOCK];
+    let lay = layout(l);
+    let mut k = 0;
+    let mut co = 0;
+    while co < 4 {
+        let ci = swap(co);
+        let mut r = lay.off[co];
+        while r < lay.off[co + 1] {
+            let mut c = lay.off[ci];
+            while c < lay.off[ci + 1] && k < MAX_BLOCK {
+                rc[k] = (lay.ord[r] as u8, lay.ord[c] as u8);
+                k += 1;
+                c += 1;
+            }
+            r += 1;
+        }
+        co += 1;
+    }
+    (rc, k)
+}
+
 /// Expand band `l`'s stored blocks into the dense row-major `X_l` (`out` of `(2l+1)²`
 /// entries); `false` if `l` is not stored or `out` has the wrong length.
 pub(crate) fn dense<T: Real>(l: usize, out: &mut [T]) -> bool {
@@ -357,17 +383,11 @@ pub(crate) fn dense<T: Real>(l: usize, out: &mut [T]) -> bool {
         return false;
     }
     out.fill(T::ZERO);
-    let lay = layout(l);
-    let mut k = 0;
-    for co in 0..4 {
-        for &r in lay.of(co) {
-            for &c in lay.of(swap(co)) {
-                if let (Some(o), Some(&v)) = (out.get_mut(r * w + c), x.get(k)) {
-                    *o = v;
-                }
-                k += 1;
-            }
+    let (rc, n) = positions(l);
+    for (&(r, c), &v) in rc.iter().take(n).zip(x) {
+        if let Some(o) = out.get_mut(r as usize * w + c as usize) {
+            *o = v;
         }
     }
-    k == x.len()
+    n == x.len()
 }

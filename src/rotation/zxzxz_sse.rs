@@ -79,7 +79,7 @@ mod kernel {
 
     use super::MAX_L;
     use crate::generated::zxzxz::table_f32;
-    use crate::rotation::zxzxz::{half_angles, layout, swap, Powers};
+    use crate::rotation::zxzxz::{half_angles, positions, swap, Powers};
     use crate::{Real, Sh};
 
     type V = __m128;
@@ -98,27 +98,15 @@ mod kernel {
         }
     }
 
-    /// `X_l` dense (`(2l+1)²` of the 15×15 entries used), expanded from the stored blocks in
-    /// their order (output class by class, rows and columns ascending within a class).
+    /// `X_l` dense (`(2l+1)²` of the 15×15 entries used), from the stored blocks.
     const fn dense(l: usize) -> [[f32; 2 * MAX_L + 1]; 2 * MAX_L + 1] {
         let mut x = [[0.0; 2 * MAX_L + 1]; 2 * MAX_L + 1];
         let t = table_f32(l);
-        let lay = layout(l);
+        let (rc, n) = positions(l);
         let mut k = 0;
-        let mut co = 0;
-        while co < 4 {
-            let ci = swap(co);
-            let mut r = lay.off[co];
-            while r < lay.off[co + 1] {
-                let mut c = lay.off[ci];
-                while c < lay.off[ci + 1] {
-                    x[lay.ord[r]][lay.ord[c]] = t[k];
-                    k += 1;
-                    c += 1;
-                }
-                r += 1;
-            }
-            co += 1;
+        while k < n && k < t.len() {
+            x[rc[k].0 as usize][rc[k].1 as usize] = t[k];
+            k += 1;
         }
         x
     }
@@ -185,15 +173,18 @@ mod kernel {
     }
 
     /// Lanes 0–1 of `a` then lanes 0–1 of `b`, per class and diagonal: bands 2 and 3 in one
-    /// register set (their classes have at most two members, and only the diagonals 0 and
-    /// 1, which keep lane pairs apart, are used).
+    /// register set. Their classes have at most two members, and only the diagonals 0 and 1,
+    /// which keep lane pairs apart, are used; anything else fails to compile.
     const fn pair(a: Diagonals, b: Diagonals) -> Diagonals {
         let mut d = [[[0.0; 4]; 4]; 4];
         let mut c = 0;
         while c < 4 {
             let mut k = 0;
             while k < 4 {
-                d[c][k] = [a[c][k][0], a[c][k][1], b[c][k][0], b[c][k][1]];
+                let (x, y) = (a[c][k], b[c][k]);
+                assert!(x[2] == 0.0 && x[3] == 0.0 && y[2] == 0.0 && y[3] == 0.0);
+                assert!(k < 2 || (x[0] == 0.0 && x[1] == 0.0 && y[0] == 0.0 && y[1] == 0.0));
+                d[c][k] = [x[0], x[1], y[0], y[1]];
                 k += 1;
             }
             c += 1;
@@ -204,32 +195,6 @@ mod kernel {
     impl<const L: usize> Band<L> {
         const T: Tables = tables(diagonals(L, false), diagonals(L, true));
     }
-
-    /// Whether `d` lives in lanes 0–1 and diagonals 0–1 only (what [`pair`] assumes).
-    const fn two_lanes(d: &Diagonals) -> bool {
-        let mut ok = true;
-        let mut c = 0;
-        while c < 4 {
-            let mut k = 0;
-            while k < 4 {
-                let mut i = 0;
-                while i < 4 {
-                    ok &= (k < 2 && i < 2) || d[c][k][i] == 0.0;
-                    i += 1;
-                }
-                k += 1;
-            }
-            c += 1;
-        }
-        ok
-    }
-
-    const _: () = assert!(
-        two_lanes(&diagonals(2, false))
-            && two_lanes(&diagonals(2, true))
-            && two_lanes(&diagonals(3, false))
-            && two_lanes(&diagonals(3, true))
-    );
 
     /// Bands 2 and 3 side by side.
     const PAIR: Tables = tables(
@@ -290,110 +255,77 @@ mod kernel {
         ]
     }
 
-    /// `cos mθ` and `sin mθ` in lanes: `m = 2j` (even) and `m = 2j + 1` (odd).
-    struct Angle {
-        even: (V, V),
-        odd: (V, V),
-    }
-
-    impl Angle {
-        /// From the powers `w^m` of an unnormalised `w` (`p.c[m − 1] + i·p.s[m − 1]`, zero
-        /// above the band limit), each lane scaled by `even` (`m = 2j`) or `odd`
-        /// (`m = 2j + 1`).
-        #[inline]
-        #[target_feature(enable = "sse2")]
-        fn new(p: &Powers<f32>, even: V, odd: V) -> Self {
-            let (c, s) = (&p.c, &p.s);
-            let e = |x: V| _mm_mul_ps(x, even);
-            let o = |x: V| _mm_mul_ps(x, odd);
-            Self {
-                even: (
-                    e(_mm_setr_ps(1.0, c[1], c[3], c[5])),
-                    e(_mm_setr_ps(0.0, s[1], s[3], s[5])),
-                ),
-                odd: (
-                    o(_mm_setr_ps(c[0], c[2], c[4], c[6])),
-                    o(_mm_setr_ps(s[0], s[2], s[4], s[6])),
-                ),
-            }
-        }
-
-        /// `Z_L(θ) v`: classes `0, 2` hold `|m| ≡ L`, classes `1, 3` the other parity.
-        #[inline]
-        #[target_feature(enable = "sse2")]
-        fn rotate<const L: usize>(&self, v: [V; 4]) -> [V; 4] {
-            let (a, b) = if L.is_multiple_of(2) {
-                (self.even, self.odd)
-            } else {
-                (self.odd, self.even)
-            };
-            let (p0, q0) = turn(a, v[0], v[2]);
-            let (p1, q1) = turn(b, v[1], v[3]);
-            [p0, p1, q0, q1]
-        }
-    }
-
-    /// `(p, q) ↦ (p c − q s, p s + q c)` lane by lane.
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    fn turn((c, s): (V, V), p: V, q: V) -> (V, V) {
-        (
-            _mm_sub_ps(_mm_mul_ps(p, c), _mm_mul_ps(q, s)),
-            _mm_add_ps(_mm_mul_ps(p, s), _mm_mul_ps(q, c)),
-        )
-    }
-
-    /// The β z-rotation: `cos mβ` and `sin mβ` split as `ŝ_m·sin β` with the factor `sin β`
-    /// taken as `sin β / ρ` (`lo`) or `sin β · ρ` (`hi`), per lane of even and odd `m`.
-    struct Tilt {
+    /// One z-rotation in lanes, per parity of `m` (`m = 2j`, `m = 2j + 1`): `cos mθ` and the
+    /// sine as it multiplies the first (`sp`) and the second (`sq`) member of each pair
+    /// `(v_m, v_−m)`. They differ only for β, where one member carries `ρ` (module docs):
+    /// `sin mβ/ρ` and `sin mβ·ρ`, the first for the member without `ρ`.
+    #[derive(Clone, Copy)]
+    struct Turn {
         even: (V, V, V),
         odd: (V, V, V),
     }
 
-    impl Tilt {
-        /// `(cos mβ, ŝ_m)` by the log-depth products of [`Powers`], written for
-        /// `e^{imβ} = cos mβ + i·ŝ_m·sin β` so that only `sin²β` enters: `cos = c_a c_b −
-        /// sin²β·ŝ_a ŝ_b`, `ŝ = c_a ŝ_b + ŝ_a c_b`, from `c_1 = cos β`, `ŝ_1 = 1`.
+    /// `(cos, sin)` of the powers in lanes: `m = 0, 2, 4, 6` and `m = 1, 3, 5, 7`.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn parities(p: &Powers<f32>) -> ((V, V), (V, V)) {
+        let (c, s) = (&p.c, &p.s);
+        (
+            (
+                _mm_setr_ps(1.0, c[1], c[3], c[5]),
+                _mm_setr_ps(0.0, s[1], s[3], s[5]),
+            ),
+            (
+                _mm_setr_ps(c[0], c[2], c[4], c[6]),
+                _mm_setr_ps(s[0], s[2], s[4], s[6]),
+            ),
+        )
+    }
+
+    impl Turn {
+        /// From the powers `w^m` of an unnormalised `w` (zero above the band limit), each lane
+        /// scaled by `even` (`m = 2j`) or `odd` (`m = 2j + 1`); both members of a pair take
+        /// the same sine.
         #[inline]
         #[target_feature(enable = "sse2")]
-        fn new(cb: f32, sb2: f32, lo: f32, hi: f32, lmax: usize) -> Self {
-            let (mut c, mut s) = ([0.0f32; MAX_L + 1], [0.0f32; MAX_L + 1]);
-            (c[0], s[0]) = (cb, 1.0);
-            let mut i = 1;
-            while i < lmax && i < MAX_L {
-                let (a, b) = (i.div_ceil(2) - 1, i - i.div_ceil(2));
-                c[i] = c[a] * c[b] - sb2 * (s[a] * s[b]);
-                s[i] = c[a] * s[b] + s[a] * c[b];
-                i += 1;
+        fn circle(p: &Powers<f32>, even: V, odd: V) -> Self {
+            let ((ce, se), (co, so)) = parities(p);
+            let (se, so) = (_mm_mul_ps(se, even), _mm_mul_ps(so, odd));
+            Self {
+                even: (_mm_mul_ps(ce, even), se, se),
+                odd: (_mm_mul_ps(co, odd), so, so),
             }
+        }
+
+        /// β from `cos β`, `sin²β` and the factors `lo = sin β/ρ`, `hi = sin β·ρ`:
+        /// `sin mβ = ŝ_m sin β` with `ŝ_m` from [`Powers::weighted`] (`ŝ_1 = 1`,
+        /// `k = sin²β`), so no root is taken.
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn tilt(cb: f32, sb2: f32, lo: f32, hi: f32, lmax: usize) -> Self {
+            let ((ce, se), (co, so)) = parities(&Powers::weighted(cb, 1.0, sb2, lmax));
             let (lo, hi) = (_mm_set1_ps(lo), _mm_set1_ps(hi));
-            let ce = _mm_setr_ps(1.0, c[1], c[3], c[5]);
-            let se = _mm_setr_ps(0.0, s[1], s[3], s[5]);
-            let co = _mm_setr_ps(c[0], c[2], c[4], c[6]);
-            let so = _mm_setr_ps(s[0], s[2], s[4], s[6]);
             Self {
                 even: (ce, _mm_mul_ps(se, lo), _mm_mul_ps(se, hi)),
                 odd: (co, _mm_mul_ps(so, lo), _mm_mul_ps(so, hi)),
             }
         }
 
-        /// `Z_L(β) v` on the scaled layout (module docs): in each pair `(v_m, v_−m)` one
-        /// member carries the factor `ρ`, the second of the pair for even `L`, the first for
+        /// `Z_L(θ) v`: classes `0, 2` hold `|m| ≡ L`, classes `1, 3` the other parity; in each
+        /// pair the member carrying `ρ` (β only) is the second for even `L`, the first for
         /// odd `L`.
         #[inline]
         #[target_feature(enable = "sse2")]
         fn rotate<const L: usize>(&self, v: [V; 4]) -> [V; 4] {
-            let (a, b) = if L.is_multiple_of(2) {
+            let even_l = L.is_multiple_of(2);
+            let (a, b) = if even_l {
                 (self.even, self.odd)
             } else {
                 (self.odd, self.even)
             };
+            // `(p, q) ↦ (p c − q s_p, p s_q + q c)` lane by lane.
             let turn = |(c, lo, hi): (V, V, V), p: V, q: V| {
-                let (sp, sq) = if L.is_multiple_of(2) {
-                    (lo, hi)
-                } else {
-                    (hi, lo)
-                };
+                let (sp, sq) = if even_l { (lo, hi) } else { (hi, lo) };
                 (
                     _mm_sub_ps(_mm_mul_ps(p, c), _mm_mul_ps(q, sp)),
                     _mm_add_ps(_mm_mul_ps(p, sq), _mm_mul_ps(q, c)),
@@ -402,6 +334,20 @@ mod kernel {
             let (p0, q0) = turn(a, v[0], v[2]);
             let (p1, q1) = turn(b, v[1], v[3]);
             [p0, p1, q0, q1]
+        }
+
+        /// Bands 2 and 3 side by side (lanes 0–1 and 2–3) as a band of even `L` sees them:
+        /// the pair of classes 0 and 2 is even `m` in band 2 and odd `m` in band 3, and in
+        /// band 3 the other member of each pair carries `ρ`.
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn paired(&self) -> Self {
+            let lh = |a: V, b: V| _mm_movelh_ps(a, b);
+            let (e, o) = (self.even, self.odd);
+            Self {
+                even: (lh(e.0, o.0), lh(e.1, o.2), lh(e.2, o.1)),
+                odd: (lh(o.0, e.0), lh(o.1, e.2), lh(o.2, e.1)),
+            }
         }
     }
 
@@ -455,9 +401,9 @@ mod kernel {
 
     /// The three z-rotations of one rotation.
     pub(super) struct Euler {
-        alpha: Angle,
-        beta: Tilt,
-        gamma: Angle,
+        alpha: Turn,
+        beta: Turn,
+        gamma: Turn,
     }
 
     impl Euler {
@@ -502,11 +448,11 @@ mod kernel {
             let (lo, hi) = (2.0 * ih * dudv, 2.0 * ih * (a * b) * susv);
             let sb2 = 4.0 * (a * b) * (ih * ih);
             Self {
-                alpha: Angle::new(&alpha, qe, qo),
-                beta: Tilt::new((a - b) * ih, sb2, lo, hi, lmax),
+                alpha: Turn::circle(&alpha, qe, qo),
+                beta: Turn::tilt((a - b) * ih, sb2, lo, hi, lmax),
                 // Scaled before use, not after the z-rotation: unscaled `|w^m| = ρ^m` would
                 // take the coefficients out of range (`ρ⁷` spans 2^±66).
-                gamma: Angle::new(&gamma, qe, qe),
+                gamma: Turn::circle(&gamma, qe, qe),
             }
         }
 
@@ -534,25 +480,14 @@ mod kernel {
             store::<L, W>(self.run::<L, N>(&Band::<L>::T, load::<L, W>(f)), g);
         }
 
-        /// The angles of bands 2 and 3 side by side (lanes 0–1 and 2–3), as a band of even
-        /// `L` sees them: the pair `(v_m, v_−m)` of classes 0 and 2 is even `m` in band 2 and
-        /// odd `m` in band 3, and in band 3 the other member of each pair carries `ρ`.
+        /// The three z-rotations for bands 2 and 3 side by side ([`Turn::paired`]).
         #[inline]
         #[target_feature(enable = "sse2")]
         fn paired<const N: usize>(&self) -> Self {
-            let lh = |a: V, b: V| _mm_movelh_ps(a, b);
-            let angle = |x: &Angle| Angle {
-                even: (lh(x.even.0, x.odd.0), lh(x.even.1, x.odd.1)),
-                odd: (lh(x.odd.0, x.even.0), lh(x.odd.1, x.even.1)),
-            };
-            let (e, o) = (self.beta.even, self.beta.odd);
             Self {
-                alpha: angle(&self.alpha),
-                beta: Tilt {
-                    even: (lh(e.0, o.0), lh(e.1, o.2), lh(e.2, o.1)),
-                    odd: (lh(o.0, e.0), lh(o.1, e.2), lh(o.2, e.1)),
-                },
-                gamma: angle(&self.gamma),
+                alpha: self.alpha.paired(),
+                beta: self.beta.paired(),
+                gamma: self.gamma.paired(),
             }
         }
 
@@ -630,20 +565,16 @@ mod kernel {
         put(L + 4, _mm_unpackhi_ps(even_up, odd_up));
     }
 
-    /// Band `L` (`W = 2L + 1` coefficients, from `L²`) of a channel as an `f32` array: `None`
-    /// for another `T`.
+    /// The `W` coefficients from index `off` as an `f32` array: `None` for another `T`.
     #[inline]
-    fn view<T: Real, const L: usize, const W: usize>(f: &[T]) -> Option<&[f32; W]> {
-        T::as_f32s(f)?.get(L * L..L * L + W)?.try_into().ok()
+    fn view<T: Real, const W: usize>(f: &[T], off: usize) -> Option<&[f32; W]> {
+        T::as_f32s(f)?.get(off..off + W)?.try_into().ok()
     }
 
     /// [`view`], mutable.
     #[inline]
-    fn view_mut<T: Real, const L: usize, const W: usize>(f: &mut [T]) -> Option<&mut [f32; W]> {
-        T::as_f32s_mut(f)?
-            .get_mut(L * L..L * L + W)?
-            .try_into()
-            .ok()
+    fn view_mut<T: Real, const W: usize>(f: &mut [T], off: usize) -> Option<&mut [f32; W]> {
+        T::as_f32s_mut(f)?.get_mut(off..off + W)?.try_into().ok()
     }
 
     /// Band `L` of every channel through [`Euler::band`] (`f32` only: for another `T` the
@@ -656,8 +587,8 @@ mod kernel {
         g: &mut [Sh<T, N>; C],
     ) {
         for (fc, gc) in f.iter().zip(g.iter_mut()) {
-            let src = view::<T, L, W>(&fc.coeffs);
-            if let (Some(src), Some(dst)) = (src, view_mut::<T, L, W>(&mut gc.coeffs)) {
+            let src = view::<T, W>(&fc.coeffs, L * L);
+            if let (Some(src), Some(dst)) = (src, view_mut::<T, W>(&mut gc.coeffs, L * L)) {
                 e.band::<L, W, N>(src, dst);
             }
         }
@@ -673,14 +604,12 @@ mod kernel {
     ) {
         let e = e.paired::<N>();
         for (fc, gc) in f.iter().zip(g.iter_mut()) {
-            let (f2, f3) = (view::<T, 2, 5>(&fc.coeffs), view::<T, 3, 7>(&fc.coeffs));
+            // Bands 2 and 3 are `[4, 9)` and `[9, 16)`.
+            let (f2, f3) = (view::<T, 5>(&fc.coeffs, 4), view::<T, 7>(&fc.coeffs, 9));
             let (lo, hi) = gc.coeffs.split_at_mut(9.min(N));
-            if let (Some(f2), Some(f3), Some(g2), Some(g3)) = (
-                f2,
-                f3,
-                view_mut::<T, 2, 5>(lo),
-                T::as_f32s_mut(hi).and_then(|h| h.get_mut(..7)?.try_into().ok()),
-            ) {
+            if let (Some(f2), Some(f3), Some(g2), Some(g3)) =
+                (f2, f3, view_mut::<T, 5>(lo, 4), view_mut::<T, 7>(hi, 0))
+            {
                 e.pair::<N>(f2, g2, f3, g3);
             }
         }
@@ -723,26 +652,20 @@ use crate::{Real, Sh};
 /// register).
 pub(crate) const MAX_L: usize = 7;
 
-/// Whether [`rotate`] handles band limit `lmax` in precision `T` on this target (folds to a
-/// constant).
-#[inline(always)]
-pub(crate) fn handles<T: Real>(lmax: usize) -> bool {
-    cfg!(all(target_arch = "x86_64", target_feature = "sse2"))
-        && T::MANTISSA_DIGITS == f32::MANTISSA_DIGITS
-        && (2..=MAX_L).contains(&lmax)
-}
-
-/// Bands `2..=L` of every channel of `g` from `f` by the kernel, where [`handles`] says so
-/// (otherwise nothing is written).
+/// Bands `2..=L` of every channel of `g` from `f` by the kernel, and `true`, where the
+/// kernel applies (x86-64, `f32`, `2 ≤ L ≤` [`MAX_L`]; a constant); otherwise `false` and
+/// nothing is written.
 #[inline(always)]
 pub(crate) fn rotate<T: Real, const N: usize, const C: usize>(
     m: &[[T; 3]; 3],
     f: &[Sh<T, N>; C],
     g: &mut [Sh<T, N>; C],
-) {
-    let lmax = Sh::<T, N>::L;
-    if !handles::<T>(lmax) {
-        return;
+) -> bool {
+    let applies = cfg!(all(target_arch = "x86_64", target_feature = "sse2"))
+        && T::MANTISSA_DIGITS == f32::MANTISSA_DIGITS
+        && (2..=MAX_L).contains(&Sh::<T, N>::L);
+    if !applies {
+        return false;
     }
     let mut r = [[0.0f32; 3]; 3];
     for (ro, ri) in r.iter_mut().zip(m) {
@@ -760,4 +683,5 @@ pub(crate) fn rotate<T: Real, const N: usize, const C: usize>(
     }
     #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
     let _ = (r, f, g);
+    true
 }
