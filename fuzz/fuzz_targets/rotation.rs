@@ -173,11 +173,15 @@ fuzz_target!(|input: Raw| {
     }
 
     for r in &rots {
-        match sel % 5 {
+        // `L = 3` and `5` run the x86-64 SSE kernel's own layouts (bands 2 and 3 alone in the
+        // shared pass; an odd top band).
+        match sel % 7 {
             0 => check_rotate::<f32, { coeff_count(1) }, { block_len(1) }>(r, &a),
             1 => check_rotate::<f32, { coeff_count(2) }, { block_len(2) }>(r, &a),
-            2 => check_rotate::<f32, { coeff_count(4) }, { block_len(4) }>(r, &a),
-            3 => check_rotate::<f32, { coeff_count(8) }, { block_len(8) }>(r, &a),
+            2 => check_rotate::<f32, { coeff_count(3) }, { block_len(3) }>(r, &a),
+            3 => check_rotate::<f32, { coeff_count(4) }, { block_len(4) }>(r, &a),
+            4 => check_rotate::<f32, { coeff_count(5) }, { block_len(5) }>(r, &a),
+            5 => check_rotate::<f32, { coeff_count(8) }, { block_len(8) }>(r, &a),
             _ => check_rotate::<f32, { coeff_count(11) }, { block_len(11) }>(r, &a),
         }
     }

@@ -126,8 +126,18 @@ impl<T: Real, const L: usize> Split<T, L> {
     }
 }
 
+/// `e^{imθ} = e^{iaθ}·e^{ibθ}` with `a = ⌊m/2⌋, b = m − a` (`m ≥ 2`): the highest power is
+/// `⌈log₂ m⌉` complex products deep instead of `m − 1`, and these powers start every band's
+/// chain of z-rotations and block products. Each product adds one rounding, as in the serial
+/// form, so the error still grows like `m·ε`. The one plan for [`Powers`] and the SSE kernel's
+/// powers of all three angles at once.
+#[inline(always)]
+pub(super) const fn factors(m: usize) -> (usize, usize) {
+    (m / 2, m - m / 2)
+}
+
 /// `(cos mθ, sin mθ)` at index `m − 1` for `m = 1..=min(L, MAX_ZX_L)` (the rest zero), by
-/// complex powers of `e^{iθ}`: rounding grows like `m·ε`, as in
+/// complex powers of `e^{iθ}` ([`factors`]): rounding grows like `m·ε`, as in
 /// [`Rotation::rotate_z_cos_sin`].
 #[derive(Clone, Copy)]
 pub(super) struct Powers<T> {
@@ -138,32 +148,21 @@ pub(super) struct Powers<T> {
 impl<T: Real> Powers<T> {
     #[inline(always)]
     pub(super) fn new(c1: T, s1: T, lmax: usize) -> Self {
-        Self::weighted(c1, s1, T::ONE, lmax)
-    }
-
-    /// The same products for `e^{imθ} = c_m + i·s_m·√k` held as `(c_m, s_m)`: a product's
-    /// real part is `c_a c_b − k·s_a s_b`, so `√k` is never formed (the SSE kernel's
-    /// `sin mβ / sin β` with `k = sin²β`). `k = 1` folds away.
-    #[inline(always)]
-    pub(super) fn weighted(c1: T, s1: T, k: T, lmax: usize) -> Self {
         let mut p = Self {
             c: [T::ZERO; MAX_ZX_L],
             s: [T::ZERO; MAX_ZX_L],
         };
-        // `e^{imθ} = e^{iaθ}·e^{ibθ}` with `a = ⌊m/2⌋, b = m − a`: the highest power is
-        // `⌈log₂ m⌉` complex products deep instead of `m − 1`, and these powers start every
-        // band's chain of z-rotations and block products. Each product adds one rounding, as
-        // in the serial form, so the error still grows like `m·ε`. A counted loop with a
-        // constant bound, so that it unrolls and the indices fold.
+        // A counted loop with a constant bound, so that it unrolls and the indices fold.
         if let (Some(c), Some(s)) = (p.c.first_mut(), p.s.first_mut()) {
             (*c, *s) = (c1, s1);
         }
         let mut i = 1;
         while i < lmax && i < MAX_ZX_L {
-            let (a, b) = (i.div_ceil(2) - 1, i - i.div_ceil(2));
-            let (ca, sa) = (p.c[a], p.s[a]);
-            let (cb, sb) = (p.c[b], p.s[b]);
-            p.c[i] = ca * cb - k * (sa * sb);
+            // Power `i + 1` at index `i`.
+            let (a, b) = factors(i + 1);
+            let (ca, sa) = (p.c[a - 1], p.s[a - 1]);
+            let (cb, sb) = (p.c[b - 1], p.s[b - 1]);
+            p.c[i] = ca * cb - sa * sb;
             p.s[i] = ca * sb + sa * cb;
             i += 1;
         }

@@ -32,13 +32,24 @@
 //! divided out: the γ step multiplies lane `m` by `w_γ^m · p^{−⌊m/2⌋}`, which is `e^{imγ}` for
 //! even `m` and `ρ·e^{imγ}` for odd `m`. `X_l` maps each class onto one class, so after it a
 //! whole register carries `ρ` or not, and in every pair `(v_m, v_−m)` of the β step exactly
-//! one member does (the second for even `l`, the first for odd `l`); there
-//! `sin mβ = ŝ_m·sin β` with `ŝ_m` a polynomial in `cos β` (products like those of the powers,
-//! with `sin²β = 4ab/(a+b)²` where two sines meet), and the factor `sin β` becomes
-//! `sin β/ρ = 2/(a + b)` or `sin β·ρ = 2ab/(a + b)` as the pair needs. After `X_lᵀ` the
-//! registers of odd `m` carry `ρ`, and the α step's `w_α^m·p^{−⌈m/2⌉}` (`ρ^{−1}e^{imα}` for
-//! odd `m`) cancels it. So the angles cost two divisions (`1/p`, `1/(a+b)`), which overlap
-//! each other and the powers of `w`, instead of a square root and a division in series.
+//! one member does (the second for even `l`, the first for odd `l`). There β enters as the
+//! powers of `z = (a − b) + i·2ρ = (a + b)e^{iβ}`, held as `z^m = c_m + i·s_m·2ρ` (where two
+//! sines meet, `(2ρ)² = 4ab`: no root), so `cos mβ = c_m (a+b)^{−m}` and
+//! `sin mβ = s_m·2ρ·(a+b)^{−m}` becomes `s_m·2(a+b)^{−m}` (over `ρ`) or `s_m·2ab(a+b)^{−m}`
+//! (times `ρ`) as the pair needs. After `X_lᵀ` the registers of odd `m` carry `ρ`, and the α
+//! step's `w_α^m·p^{−⌈m/2⌉}` (`ρ^{−1}e^{imα}` for odd `m`) cancels it. So the angles cost two
+//! divisions (`1/p`, `1/(a+b)`), which overlap each other and the powers, instead of a square
+//! root and a division in series.
+//!
+//! The powers of all three angles are computed side by side, one register per power `m`
+//! with lanes γ, α, β (`w_γ`, `w_α`, `z`: none of them waits for a division), then
+//! transposed into each angle's even and odd `m` and scaled there by `p^{−⌊m/2⌋}`,
+//! `p^{−⌈m/2⌉}` or `(a+b)^{−m}`. For `L = 3` the transposes produce the layout of the shared
+//! band-2/3 pass directly (`Turn::three_paired`). Against three scalar power chains put
+//! into lanes one by one, measured in alternating runs of one binary on 2026-12-20, together
+//! with the inlined range branch below and the compare-based `Rotation::is_identity`:
+//! 0.84–0.93 / 0.93–0.99 / 0.92–0.97× the time at `L = 3 / 4 / 5` (sampling at `L = 2`,
+//! through the identity test alone: 0.88–0.92×).
 //!
 //! Range: the band carries `ρ` on half its registers, so `ρ` must not be small, or tiny
 //! and subnormal coefficients lose bits (fuzzing found 2^9 lost at `ρ ≈ 2^-9`), nor large,
@@ -46,10 +57,12 @@
 //! about 30–60°, or near π) is scaled by a power of two to `[1, 4)` (exactly, the sine factors
 //! compensated), so `ρ ∈ [√3, 8]` always; below `2^-60` its phase is rounding noise (it
 //! enters through terms of size `√a < 2^-30`) and it is replaced by `1`, its sine factors by
-//! 0. That case analysis is one branch around a `#[cold]` call (`Halves::rescaled`), which
-//! no value waits for when it is not taken; selects in the common path instead cost 15 % at
-//! `L = 3`, and the taken branch about 4 % on a mix of rotations. The γ powers are
-//! normalised before they meet the coefficients (`|w^m|` itself spans `2^±21`).
+//! 0. That case analysis is one branch (`Halves::rescaled`, inlined), which no value waits for
+//! when it is not taken; selects in the common path instead cost 15 % at `L = 3`. It is not
+//! rare (a quarter of the benchmark's rotations and 18 % of uniformly random ones take it):
+//! as an out-of-line `#[cold]` call it made the benchmark's rotations 8 % slower at `L = 3`
+//! than a set that never takes it, inlined 4.6 %. The γ powers are normalised before they
+//! meet the coefficients (`|w^m|` itself spans `2^±21`).
 //!
 //! Accuracy: fewer roundings than the scalar path (no root, no `1/√x`): the f32 coefficient
 //! error relative to `‖a‖` over 2 000 random rotations is 7.2e-7 / 1.1e-6 / 1.6e-6 at
@@ -79,7 +92,7 @@ mod kernel {
 
     use super::MAX_L;
     use crate::generated::zxzxz::table_f32;
-    use crate::rotation::zxzxz::{half_angles, positions, swap, Powers};
+    use crate::rotation::zxzxz::{factors, half_angles, positions, swap};
     use crate::{Real, Sh};
 
     type V = __m128;
@@ -265,50 +278,93 @@ mod kernel {
         odd: (V, V, V),
     }
 
-    /// `(cos, sin)` of the powers in lanes: `m = 0, 2, 4, 6` and `m = 1, 3, 5, 7`.
+    /// The three angles' powers side by side, lane 0 γ, lane 1 α, lane 2 β: from
+    /// `z = c₁ + i·s₁·√k` per lane, `z^m = c_m + i·s_m·√k` for `m ≤ L` (zero above; a
+    /// product's real part is `c_a c_b − k·s_a s_b`, so `√k` is never formed), by the
+    /// products of `zxzxz::factors`, one vector operation for all three angles.
     #[inline]
     #[target_feature(enable = "sse2")]
-    fn parities(p: &Powers<f32>) -> ((V, V), (V, V)) {
-        let (c, s) = (&p.c, &p.s);
-        (
-            (
-                _mm_setr_ps(1.0, c[1], c[3], c[5]),
-                _mm_setr_ps(0.0, s[1], s[3], s[5]),
-            ),
-            (
-                _mm_setr_ps(c[0], c[2], c[4], c[6]),
-                _mm_setr_ps(s[0], s[2], s[4], s[6]),
-            ),
-        )
+    fn powers<const N: usize>(c1: V, s1: V, k: V) -> ([V; 8], [V; 8]) {
+        let lmax = Sh::<f32, N>::L;
+        let zero = _mm_set1_ps(0.0);
+        let (mut c, mut s) = ([zero; 8], [zero; 8]);
+        c[0] = _mm_set1_ps(1.0);
+        c[1] = c1;
+        s[1] = s1;
+        let mut m = 2;
+        while m <= lmax && m < 8 {
+            let (a, b) = factors(m);
+            let ss = _mm_mul_ps(s[a], s[b]);
+            c[m] = _mm_sub_ps(_mm_mul_ps(c[a], c[b]), _mm_mul_ps(k, ss));
+            s[m] = _mm_add_ps(_mm_mul_ps(c[a], s[b]), _mm_mul_ps(s[a], c[b]));
+            m += 1;
+        }
+        (c, s)
+    }
+
+    /// Rows `r[0..4]` (lanes γ, α, β) to the columns γ, α, β: each angle's four rows in lanes.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn columns(r0: V, r1: V, r2: V, r3: V) -> [V; 3] {
+        let (lo01, lo23) = (_mm_unpacklo_ps(r0, r1), _mm_unpacklo_ps(r2, r3));
+        let (hi01, hi23) = (_mm_unpackhi_ps(r0, r1), _mm_unpackhi_ps(r2, r3));
+        [
+            _mm_movelh_ps(lo01, lo23),
+            _mm_movehl_ps(lo23, lo01),
+            _mm_movelh_ps(hi01, hi23),
+        ]
     }
 
     impl Turn {
-        /// From the powers `w^m` of an unnormalised `w` (zero above the band limit), each lane
-        /// scaled by `even` (`m = 2j`) or `odd` (`m = 2j + 1`); both members of a pair take
-        /// the same sine.
+        /// The three z-rotations from the side-by-side powers ([`powers`]): `cos mθ` and
+        /// `sin mθ` in lanes `m = 0, 2, 4, 6` and `m = 1, 3, 5, 7`, each scaled per parity
+        /// (`scale[angle] = (even, odd)`, lane by lane), and β's sines once more by `lo` and
+        /// `hi` (the member without and with `ρ`, module docs).
         #[inline]
         #[target_feature(enable = "sse2")]
-        fn circle(p: &Powers<f32>, even: V, odd: V) -> Self {
-            let ((ce, se), (co, so)) = parities(p);
-            let (se, so) = (_mm_mul_ps(se, even), _mm_mul_ps(so, odd));
-            Self {
-                even: (_mm_mul_ps(ce, even), se, se),
-                odd: (_mm_mul_ps(co, odd), so, so),
-            }
+        fn three(a: &Angles) -> [Self; 3] {
+            let (c, s) = (&a.c, &a.s);
+            let ce = columns(c[0], c[2], c[4], c[6]);
+            let co = columns(c[1], c[3], c[5], c[7]);
+            let se = columns(s[0], s[2], s[4], s[6]);
+            let so = columns(s[1], s[3], s[5], s[7]);
+            let turn = |i: usize, lo: V, hi: V| {
+                let (e, o) = a.scale[i];
+                let (se, so) = (_mm_mul_ps(se[i], e), _mm_mul_ps(so[i], o));
+                Self {
+                    even: (_mm_mul_ps(ce[i], e), _mm_mul_ps(se, lo), _mm_mul_ps(se, hi)),
+                    odd: (_mm_mul_ps(co[i], o), _mm_mul_ps(so, lo), _mm_mul_ps(so, hi)),
+                }
+            };
+            let one = _mm_set1_ps(1.0);
+            [turn(0, one, one), turn(1, one, one), turn(2, a.lo, a.hi)]
         }
 
-        /// β from `cos β`, `sin²β` and the factors `lo = sin β/ρ`, `hi = sin β·ρ`:
-        /// `sin mβ = ŝ_m sin β` with `ŝ_m` from [`Powers::weighted`] (`ŝ_1 = 1`,
-        /// `k = sin²β`), so no root is taken.
+        /// What [`Turn::paired`] makes of [`Turn::three`], from the rows `m = 0, 2, 1, 3`
+        /// directly: lanes 0–1 even `m` (band 2), lanes 2–3 odd `m` (band 3), and the `odd`
+        /// half the same with its halves swapped.
         #[inline]
         #[target_feature(enable = "sse2")]
-        fn tilt(cb: f32, sb2: f32, lo: f32, hi: f32, lmax: usize) -> Self {
-            let ((ce, se), (co, so)) = parities(&Powers::weighted(cb, 1.0, sb2, lmax));
-            let (lo, hi) = (_mm_set1_ps(lo), _mm_set1_ps(hi));
-            Self {
-                even: (ce, _mm_mul_ps(se, lo), _mm_mul_ps(se, hi)),
-                odd: (co, _mm_mul_ps(so, lo), _mm_mul_ps(so, hi)),
-            }
+        fn three_paired(a: &Angles) -> [Self; 3] {
+            let (c, s) = (&a.c, &a.s);
+            let cp = columns(c[0], c[2], c[1], c[3]);
+            let sp = columns(s[0], s[2], s[1], s[3]);
+            let swap = |v: V| _mm_shuffle_ps::<0b01_00_11_10>(v, v);
+            // In band 3 the other member of each pair carries `ρ` (see `paired`).
+            let lh = _mm_movelh_ps(a.lo, a.hi);
+            let hl = _mm_movelh_ps(a.hi, a.lo);
+            let turn = |i: usize, lo: V, hi: V| {
+                let (e, o) = a.scale[i];
+                let k = _mm_movelh_ps(e, o);
+                let (c, s) = (_mm_mul_ps(cp[i], k), _mm_mul_ps(sp[i], k));
+                let (sl, sh) = (_mm_mul_ps(s, lo), _mm_mul_ps(s, hi));
+                Self {
+                    even: (c, sl, sh),
+                    odd: (swap(c), _mm_mul_ps(swap(s), lo), _mm_mul_ps(swap(s), hi)),
+                }
+            };
+            let one = _mm_set1_ps(1.0);
+            [turn(0, one, one), turn(1, one, one), turn(2, lh, hl)]
         }
 
         /// `Z_L(θ) v`: classes `0, 2` hold `|m| ≡ L`, classes `1, 3` the other parity; in each
@@ -372,8 +428,7 @@ mod kernel {
         /// carries, stays in `[√3, 8]`; below `2^-60` its phase is rounding noise (it enters
         /// only through terms of size `√a < 2^-30`) and it is replaced by `1`, its sine
         /// factors by 0.
-        #[cold]
-        #[inline(never)]
+        #[inline(always)]
         fn rescaled(u0: f32, u1: f32, v0: f32, v1: f32, a: f32, b: f32) -> Self {
             let scale = |x0: f32, x1: f32, n: f32| {
                 if n < TINY {
@@ -407,12 +462,38 @@ mod kernel {
     }
 
     impl Euler {
-        /// The three z-rotations of `r` without a square root (module docs).
+        /// The three z-rotations of `r` without a square root (module docs); `paired`: built
+        /// in the layout of [`Euler::paired`] directly (for `L = 3`, where nothing needs the
+        /// plain one: half the transposes and scalings).
+        #[inline]
+        #[target_feature(enable = "sse2")]
+        fn new<const N: usize>(r: &[[f32; 3]; 3], paired: bool) -> Self {
+            let a = Angles::new::<N>(r);
+            let [gamma, alpha, beta] = if paired {
+                Turn::three_paired(&a)
+            } else {
+                Turn::three(&a)
+            };
+            Self { alpha, beta, gamma }
+        }
+    }
+
+    /// The three angles as [`Turn`]s are built from them: the side-by-side powers
+    /// ([`powers`]), per angle the scales of even and odd `m`, and β's sine factors.
+    struct Angles {
+        c: [V; 8],
+        s: [V; 8],
+        scale: [(V, V); 3],
+        lo: V,
+        hi: V,
+    }
+
+    impl Angles {
+        /// The angles of `r` (module docs).
         #[inline]
         #[target_feature(enable = "sse2")]
         fn new<const N: usize>(r: &[[f32; 3]; 3]) -> Self {
             // Generic in `N = (L+1)²` so that each band limit has its own copy, inlined.
-            let lmax = Sh::<f32, N>::L;
             let ((u0, u1), (v0, v1)) = half_angles(r);
             let (a, b) = (u0 * u0 + u1 * u1, v0 * v0 + v1 * v1);
             // `a + b ∈ [4, 16]` (module docs, range). The common case as it is; a half below 1
@@ -436,26 +517,38 @@ mod kernel {
                 susv,
                 dudv,
             } = h;
-            // `w = u v̄ = ρ e^{iγ}`, `u v = ρ e^{iα}`, `ρ² = p`.
+            // `w = u v̄ = ρ e^{iγ}`, `u v = ρ e^{iα}`, `ρ² = p`; β as `z = (a − b) + i·2ρ =
+            // (a + b) e^{iβ}`, `√k = 2ρ`. None of the three waits for a division: the
+            // normalisations `p^{−⌊m/2⌋}`, `p^{−⌈m/2⌉}` and `(a + b)^{−m}` come after.
             let p = a1 * b1;
             let (q, ih) = (1.0 / p, 1.0 / (a + b));
-            let gamma = Powers::new(u0 * v0 + u1 * v1, u1 * v0 - u0 * v1, lmax);
-            let alpha = Powers::new(u0 * v0 - u1 * v1, u0 * v1 + u1 * v0, lmax);
+            let (c, s) = powers::<N>(
+                _mm_setr_ps(u0 * v0 + u1 * v1, u0 * v0 - u1 * v1, a - b, 0.0),
+                _mm_setr_ps(u1 * v0 - u0 * v1, u0 * v1 + u1 * v0, 1.0, 0.0),
+                _mm_setr_ps(1.0, 1.0, 4.0 * (a * b), 0.0),
+            );
             let (q2, q3) = (q * q, q * q * q);
             let qe = _mm_setr_ps(1.0, q, q2, q3);
             let qo = _mm_setr_ps(q, q2, q3, q2 * q2);
-            // sin β = 2√(ab)/(a+b) and ρ = √(ab)·su·sv, so sin β/ρ and sin β·ρ need no root.
-            let (lo, hi) = (2.0 * ih * dudv, 2.0 * ih * (a * b) * susv);
-            let sb2 = 4.0 * (a * b) * (ih * ih);
+            let (i2, i3) = (ih * ih, ih * ih * ih);
+            let i4 = i2 * i2;
+            let ie = _mm_setr_ps(1.0, i2, i4, i4 * i2);
+            let io = _mm_setr_ps(ih, i3, i3 * i2, i3 * i4);
+            // `sin mβ = s_m·2ρ·(a+b)^{−m}`; over `ρ` (with `ρ` scaled by `s_u s_v`) and times it.
+            let (lo, hi) = (2.0 * dudv, 2.0 * (a * b) * susv);
             Self {
-                alpha: Turn::circle(&alpha, qe, qo),
-                beta: Turn::tilt((a - b) * ih, sb2, lo, hi, lmax),
-                // Scaled before use, not after the z-rotation: unscaled `|w^m| = ρ^m` would
+                c,
+                s,
+                // γ scaled before use, not after the z-rotation: unscaled `|w^m| = ρ^m` would
                 // take the coefficients out of range (`ρ⁷` spans 2^±66).
-                gamma: Turn::circle(&gamma, qe, qe),
+                scale: [(qe, qe), (qe, qo), (ie, io)],
+                lo: _mm_set1_ps(lo),
+                hi: _mm_set1_ps(hi),
             }
         }
+    }
 
+    impl Euler {
         /// `D_L v` in the class layout with the tables `t`. (`N`, the band limit's `(L+1)²`,
         /// only makes each band limit's copy its own, so that it is inlined into its one
         /// caller: a shared copy takes the angles through memory.)
@@ -602,7 +695,6 @@ mod kernel {
         f: &[Sh<T, N>; C],
         g: &mut [Sh<T, N>; C],
     ) {
-        let e = e.paired::<N>();
         for (fc, gc) in f.iter().zip(g.iter_mut()) {
             // Bands 2 and 3 are `[4, 9)` and `[9, 16)`.
             let (f2, f3) = (view::<T, 5>(&fc.coeffs, 4), view::<T, 7>(&fc.coeffs, 9));
@@ -625,9 +717,13 @@ mod kernel {
     ) {
         let lmax = Sh::<T, N>::L;
         // One function per band limit, called once: everything inlines and folds.
-        let e = Euler::new::<N>(r);
+        if lmax == 3 {
+            pairs::<T, N, C>(&Euler::new::<N>(r, true), f, g);
+            return;
+        }
+        let e = Euler::new::<N>(r, false);
         if lmax >= 3 {
-            pairs::<T, N, C>(&e, f, g);
+            pairs::<T, N, C>(&e.paired::<N>(), f, g);
         } else if lmax >= 2 {
             bands::<2, 5, T, N, C>(&e, f, g);
         }
