@@ -432,9 +432,11 @@ impl<T: Real> Rotation<T> {
     /// compares and branches (about 60 bytes less Cortex-M4F code per rotation).
     ///
     /// With SIMD floats (x86-64, AArch64, WebAssembly SIMD) the nine comparisons themselves,
-    /// without branches, which become a few vector compares (in the `f32` kernel's
-    /// `L = 3` rotation: 25 instructions of sums and absolute values fewer). `±0` compare
-    /// equal to 0 in both forms, and NaN is never equal, so both give the same answer.
+    /// without branches, which become a few vector compares instead of a chain of absolute
+    /// values and sums: on x86-64 12 instructions fewer in the `f32` rotation at `L = 3`,
+    /// and 0.88–0.92× the time of the whole `f32` rotation at `L = 2` (measured 2026-12-20,
+    /// alternating runs in one binary). `±0` compare equal to 0 in both forms, and NaN is
+    /// never equal, so both give the same answer.
     #[inline(always)]
     pub fn is_identity(&self) -> bool {
         let [[a, b, c], [d, e, f], [g, h, i]] = self.m;

@@ -284,15 +284,15 @@ mod kernel {
     /// products of `zxzxz::factors`, one vector operation for all three angles.
     #[inline]
     #[target_feature(enable = "sse2")]
-    fn powers<const N: usize>(c1: V, s1: V, k: V) -> ([V; 8], [V; 8]) {
+    fn powers<const N: usize>(c1: V, s1: V, k: V) -> ([V; MAX_L + 1], [V; MAX_L + 1]) {
         let lmax = Sh::<f32, N>::L;
         let zero = _mm_set1_ps(0.0);
-        let (mut c, mut s) = ([zero; 8], [zero; 8]);
+        let (mut c, mut s) = ([zero; MAX_L + 1], [zero; MAX_L + 1]);
         c[0] = _mm_set1_ps(1.0);
         c[1] = c1;
         s[1] = s1;
         let mut m = 2;
-        while m <= lmax && m < 8 {
+        while m <= lmax && m <= MAX_L {
             let (a, b) = factors(m);
             let ss = _mm_mul_ps(s[a], s[b]);
             c[m] = _mm_sub_ps(_mm_mul_ps(c[a], c[b]), _mm_mul_ps(k, ss));
@@ -341,7 +341,7 @@ mod kernel {
         }
 
         /// What [`Turn::paired`] makes of [`Turn::three`], from the rows `m = 0, 2, 1, 3`
-        /// directly: lanes 0–1 even `m` (band 2), lanes 2–3 odd `m` (band 3), and the `odd`
+        /// directly (for `L = 3`, where nothing needs the plain turns): lanes 0–1 even `m` (band 2), lanes 2–3 odd `m` (band 3), and the `odd`
         /// half the same with its halves swapped.
         #[inline]
         #[target_feature(enable = "sse2")]
@@ -462,18 +462,10 @@ mod kernel {
     }
 
     impl Euler {
-        /// The three z-rotations of `r` without a square root (module docs); `paired`: built
-        /// in the layout of [`Euler::paired`] directly (for `L = 3`, where nothing needs the
-        /// plain one: half the transposes and scalings).
+        /// The z-rotations `[γ, α, β]` as [`Turn::three`] or [`Turn::three_paired`] give them.
         #[inline]
         #[target_feature(enable = "sse2")]
-        fn new<const N: usize>(r: &[[f32; 3]; 3], paired: bool) -> Self {
-            let a = Angles::new::<N>(r);
-            let [gamma, alpha, beta] = if paired {
-                Turn::three_paired(&a)
-            } else {
-                Turn::three(&a)
-            };
+        fn of([gamma, alpha, beta]: [Turn; 3]) -> Self {
             Self { alpha, beta, gamma }
         }
     }
@@ -481,8 +473,8 @@ mod kernel {
     /// The three angles as [`Turn`]s are built from them: the side-by-side powers
     /// ([`powers`]), per angle the scales of even and odd `m`, and β's sine factors.
     struct Angles {
-        c: [V; 8],
-        s: [V; 8],
+        c: [V; MAX_L + 1],
+        s: [V; MAX_L + 1],
         scale: [(V, V); 3],
         lo: V,
         hi: V,
@@ -527,13 +519,13 @@ mod kernel {
                 _mm_setr_ps(u1 * v0 - u0 * v1, u0 * v1 + u1 * v0, 1.0, 0.0),
                 _mm_setr_ps(1.0, 1.0, 4.0 * (a * b), 0.0),
             );
-            let (q2, q3) = (q * q, q * q * q);
-            let qe = _mm_setr_ps(1.0, q, q2, q3);
-            let qo = _mm_setr_ps(q, q2, q3, q2 * q2);
-            let (i2, i3) = (ih * ih, ih * ih * ih);
-            let i4 = i2 * i2;
-            let ie = _mm_setr_ps(1.0, i2, i4, i4 * i2);
-            let io = _mm_setr_ps(ih, i3, i3 * i2, i3 * i4);
+            // `[1, x, x², x³]`: the scales of lanes `j = 0…3`, i.e. `m = 2j` and `2j + 1`.
+            let lanes = |x: f32| _mm_setr_ps(1.0, x, x * x, x * x * x);
+            let (qe, ie) = (lanes(q), lanes(ih * ih));
+            let (qo, io) = (
+                _mm_mul_ps(qe, _mm_set1_ps(q)),
+                _mm_mul_ps(ie, _mm_set1_ps(ih)),
+            );
             // `sin mβ = s_m·2ρ·(a+b)^{−m}`; over `ρ` (with `ρ` scaled by `s_u s_v`) and times it.
             let (lo, hi) = (2.0 * dudv, 2.0 * (a * b) * susv);
             Self {
@@ -717,13 +709,18 @@ mod kernel {
     ) {
         let lmax = Sh::<T, N>::L;
         // One function per band limit, called once: everything inlines and folds.
-        if lmax == 3 {
-            pairs::<T, N, C>(&Euler::new::<N>(r, true), f, g);
-            return;
-        }
-        let e = Euler::new::<N>(r, false);
+        let a = Angles::new::<N>(r);
+        let e = Euler::of(Turn::three(&a));
         if lmax >= 3 {
-            pairs::<T, N, C>(&e.paired::<N>(), f, g);
+            // At `L = 3` nothing else uses `e` (so it is not computed) and the paired turns
+            // come from their own transposes; above, moving lanes of `e` is cheaper (building
+            // them by transposes there measured 3–7 % slower at `L = 4, 5`).
+            let p = if lmax == 3 {
+                Euler::of(Turn::three_paired(&a))
+            } else {
+                e.paired::<N>()
+            };
+            pairs::<T, N, C>(&p, f, g);
         } else if lmax >= 2 {
             bands::<2, 5, T, N, C>(&e, f, g);
         }
