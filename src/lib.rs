@@ -79,8 +79,8 @@
 //! three-term recurrence whose factors are square roots of small integer ratios (no
 //! factorials, so nothing overflows or loses precision at high `l`); see [`basis_into`].
 //! Band limits up to 8 run generated straight-line code (`src/generated/eval.rs`, produced by
-//! `codegen/`; in `f32` at `5 ≤ L ≤ 8` on SIMD targets the banded recurrence computes the same
-//! homogeneous polynomials), higher ones a loop over a table computed at compile time for that
+//! `codegen/`; in `f32` at `L = 4` on x86-64 an SSE kernel and at `5 ≤ L ≤ 8` on SIMD targets
+//! the banded recurrence compute the same homogeneous polynomials), higher ones a loop over a table computed at compile time for that
 //! `L` only.
 //!
 //! ## Precision and math backends
@@ -133,6 +133,8 @@ mod real;
 mod recurrence;
 pub mod rotation;
 mod sh;
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+mod sse;
 pub mod window;
 pub mod zonal;
 

@@ -74,7 +74,47 @@ pub fn source(lmax: usize) -> String {
     for l in 0..=lmax {
         function(&mut s, l);
     }
+    table(&mut s, TABLE_L);
     s
+}
+
+/// The band limit of the [`table`]: what the x86-64 `f32` kernel `src/eval/sse.rs` covers.
+pub const TABLE_L: usize = 4;
+
+/// The coefficients `c_k` of every `Q̄_l^m`, `l ≤ lmax`, as a table `[l][m][k]` (zero past
+/// `k = n`), the same numbers as the unrolled functions print, for kernels that build their
+/// constant lane vectors from them at compile time.
+fn table(s: &mut String, lmax: usize) {
+    let w = lmax / 2 + 1;
+    writeln!(
+        s,
+        "\n/// `c_k` of `Q̄_l^m = z^p Σ_k c_k t^k u^(n−k)` for `l ≤ {lmax}`, as `[l][m][k]` (zero past\n\
+         /// `k = n` and for `m > l`): the constants of `basis_l{lmax}`, for kernels that build lane\n\
+         /// vectors from them at compile time (`src/eval/sse.rs`)."
+    )
+    .unwrap();
+    writeln!(
+        s,
+        "#[cfg_attr(not(target_arch = \"x86_64\"), allow(dead_code))]\n\
+         pub(crate) const HOMOGENEOUS: [[[f64; {w}]; {n}]; {n}] = [",
+        n = lmax + 1
+    )
+    .unwrap();
+    for l in 0..=lmax {
+        writeln!(s, "    [").unwrap();
+        for m in 0..=lmax {
+            let mut c = vec!["0.0".to_string(); w];
+            if m <= l {
+                let deg = l - m;
+                for (k, v) in homogeneous(&column(m, l)[deg], deg).into_iter().enumerate() {
+                    c[k] = lit(v);
+                }
+            }
+            writeln!(s, "        [{}],", c.join(", ")).unwrap();
+        }
+        writeln!(s, "    ],").unwrap();
+    }
+    writeln!(s, "];").unwrap();
 }
 
 /// The coefficients `d_j` of `Q̄_l^m(z) = Σ_j d_j z^j` (unit sphere), for `l = m..=lmax`,

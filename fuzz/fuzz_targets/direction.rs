@@ -24,6 +24,9 @@ fuzz_target!(|input: ([f32; 3], [f64; 3], [f32; 2], [f64; 2])| {
         Direction::new_with::<Micromath<0>>(v[0], v[1], v[2]),
         0.05,
     ) {
+        // Off the sphere by up to 5 %: the homogeneous forms (L = 4 is the x86-64 SSE kernel,
+        // L = 6 the banded f32 recurrence on SIMD targets) keep |Y_l| ≤ B_l·s^l.
+        check_basis::<f32, { coeff_count(4) }>(d, 1.05);
         check_basis::<f32, { coeff_count(6) }>(d, 1.05);
     }
     check_new(

@@ -86,13 +86,14 @@
 #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
 mod kernel {
     use core::arch::x86_64::{
-        __m128, _mm_add_ps, _mm_cvtss_f32, _mm_movehl_ps, _mm_movelh_ps, _mm_mul_ps, _mm_set1_ps,
-        _mm_setr_ps, _mm_shuffle_ps, _mm_sub_ps, _mm_unpackhi_ps, _mm_unpacklo_ps,
+        __m128, _mm_add_ps, _mm_movehl_ps, _mm_movelh_ps, _mm_mul_ps, _mm_set1_ps, _mm_setr_ps,
+        _mm_shuffle_ps, _mm_sub_ps, _mm_unpackhi_ps, _mm_unpacklo_ps,
     };
 
     use super::MAX_L;
     use crate::generated::zxzxz::table_f32;
     use crate::rotation::zxzxz::{factors, half_angles, positions, swap};
+    use crate::sse::{lanes, vector};
     use crate::{Real, Sh};
 
     type V = __m128;
@@ -214,23 +215,6 @@ mod kernel {
         pair(diagonals(2, false), diagonals(3, false)),
         pair(diagonals(2, true), diagonals(3, true)),
     );
-
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    fn vector(a: [f32; 4]) -> V {
-        _mm_setr_ps(a[0], a[1], a[2], a[3])
-    }
-
-    #[inline]
-    #[target_feature(enable = "sse2")]
-    fn lanes(v: V) -> [f32; 4] {
-        [
-            _mm_cvtss_f32(v),
-            _mm_cvtss_f32(_mm_shuffle_ps::<0b01>(v, v)),
-            _mm_cvtss_f32(_mm_movehl_ps(v, v)),
-            _mm_cvtss_f32(_mm_shuffle_ps::<0b11>(v, v)),
-        ]
-    }
 
     /// `Σ_k d_k ⊙ x[j ⊕ k]` over the used diagonals; the sum starts at `−0`, which the
     /// compiler folds away (`−0 + t = t` exactly).
