@@ -20,7 +20,8 @@
 //!
 //! * **Monomials.** `a = [x, c2, y, s2]`; `[c3, c4, s3, s4] = a·c2 + [y, s2, x, c2]·[−s2, −s2,
 //!   s2, s2]` is one complex multiply for both powers; `z·a` and `z·[c3, c4, s3, s4]` give the
-//!   `z^p` factors. Each monomial register is one shuffle of two of six interleaves of these.
+//!   `z^p` factors. Each monomial register is one shuffle of two of these registers and six
+//!   pairwise interleaves of them.
 //! * **Polynomials.** The seven that are not constants (`q_2^0, q_3^0, q_3^1, q_4^1, q_4^2` and
 //!   two linear factors of `q_4^0`) are two registers of `A·t + B·u`; each polynomial register
 //!   is one shuffle of those with a constant register. `q_4^0 = c t² + c' t u + c'' u²` is
@@ -58,9 +59,10 @@ mod kernel {
     use crate::generated::eval::HOMOGENEOUS;
     use crate::sse::{lanes, pick, vector};
 
-    /// `√v`, `v ≥ 1`, at compile time: Newton's iteration from above falls monotonically
+    /// `√v`, `v ≥ 1`, at compile time: Newton's iteration from `v ≥ √v` falls monotonically
     /// until rounding stops it.
     const fn sqrt(v: f64) -> f64 {
+        assert!(v >= 1.0);
         let mut r = v;
         loop {
             let next = 0.5 * (r + v / r);
@@ -89,7 +91,8 @@ mod kernel {
         let c = HOMOGENEOUS[l][m];
         match (l - m) / 2 {
             1 => [c[1], c[0]],
-            _ => [c[2], -c[2] * ROOTS.0],
+            2 => [c[2], -c[2] * ROOTS.0],
+            _ => panic!("constant lanes (n = 0) are `k`"),
         }
     }
 
@@ -133,10 +136,8 @@ mod kernel {
         let (t, u) = (_mm_mul_ps(zb, zb), _mm_set1_ps(u));
 
         let a = _mm_movelh_ps(_mm_unpacklo_ps(s(x), c2s), _mm_unpacklo_ps(s(y), s2s));
-        let sign = _mm_xor_ps(
-            _mm_shuffle_ps::<0>(s2s, s2s),
-            vector([-0.0, -0.0, 0.0, 0.0]),
-        );
+        let s2b = _mm_shuffle_ps::<0>(s2s, s2s);
+        let sign = _mm_xor_ps(s2b, vector([-0.0, -0.0, 0.0, 0.0])); // [−s2, −s2, s2, s2]
         let r = _mm_add_ps(
             _mm_mul_ps(a, _mm_shuffle_ps::<0>(c2s, c2s)),
             _mm_mul_ps(_mm_shuffle_ps::<{ pick(2, 3, 0, 1) }>(a, a), sign),
