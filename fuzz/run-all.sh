@@ -4,10 +4,10 @@
 # cargo-fuzz if it is missing). Honours CARGO_TARGET_DIR.
 #
 # `-s none`: no AddressSanitizer. The harness has no `unsafe` and the crate two blocks, each a
-# call into safe SSE2 intrinsics that touch memory only through references (src/rotation/
-# zxzxz_sse.rs, src/eval/sse.rs), so ASan could only re-find what Rust's own checks (bounds, overflow:
-# cargo-fuzz builds with debug assertions) already turn into panics; without it the targets ran 3–4× more inputs per second
-# (measured: direction 51 k/s against 15 k/s, accumulator 78 k/s against 20 k/s).
+# call into safe SSE2 intrinsics that touch memory only through references
+# (src/rotation/zxzxz_sse.rs, src/eval/sse.rs), so ASan could only re-find what Rust's own
+# checks (bounds, overflow: cargo-fuzz builds with debug assertions) already turn into panics;
+# without it the targets ran 3–4× more inputs per second (measured: direction 51 k/s against 15 k/s, accumulator 78 k/s against 20 k/s).
 set -euo pipefail
 cd "$(dirname "$0")"
 secs=${1:-60}

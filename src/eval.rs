@@ -12,9 +12,8 @@ use crate::{recurrence, Direction, Real, Sh};
 /// code, each polynomial written homogeneously in `z²` and `ρ² = x² + y²` (no cancellation
 /// near the poles, and a rounding of `|d|` only scales `Y_lm` by `(1+δ)^l`) — in `f32` on
 /// x86-64 at `L = 4` the same polynomials by an SSE kernel that builds the outputs four a
-/// register in their own order (`eval/sse.rs`; 0.66–0.69× the generated code's time), and in `f32` on
-/// targets with 4-lane vectors, from `L = 5` by the banded recurrence
-/// below with its `Q̄_{l−2}` term carried on `x² + y² + z²`; larger `L` run the recurrence as
+/// register in their own order (`eval/sse.rs`; 0.66–0.69× the generated code's time), and in
+/// `f32` on targets with 4-lane vectors, from `L = 5` by the banded recurrence below with its `Q̄_{l−2}` term carried on `x² + y² + z²`; larger `L` run the recurrence as
 /// a loop over a table computed at compile time for that `L`, each band one vector step over
 /// `m`. Values at the poles are exact zeros for every `m ≠ 0`.
 ///
@@ -37,13 +36,6 @@ pub fn basis_into<T: Real, const N: usize>(d: Direction<T>, out: &mut [T; N]) {
             }
         };
     }
-    // `f32`, `5 ≤ L ≤ 8`, on targets with 4-lane `f32` vectors: the banded recurrence with
-    // the `Q̄_{l−2}` term carried on `x² + y² + z²` (homogeneous like the generated code, see
-    // `recurrence::basis_homogeneous`): 270 against 645 instructions at `L = 8` on x86-64,
-    // 2.5× the floor against 5.8×; f32 error 1.5e-6 at `L = 8` against 8.4e-7, within the
-    // per-band bound. At `L ≤ 4` it is no faster and misses the 4e-7 bar (5.3e-7 at `L = 4`).
-    // Without such vectors (the Cortex-M4F) every lane is an instruction and the chunks compute
-    // up to 3 unused lanes per band, so the generated code stays there, and for `f64`.
     // `f32`, `L = 4`, x86-64: the SSE kernel of `sse.rs` (73 instructions against the
     // generated code's 129; see there). `as_f32s_mut` folds to a constant.
     if N == 25 {
@@ -54,6 +46,13 @@ pub fn basis_into<T: Real, const N: usize>(d: Direction<T>, out: &mut [T; N]) {
             }
         }
     }
+    // `f32`, `5 ≤ L ≤ 8`, on targets with 4-lane `f32` vectors: the banded recurrence with
+    // the `Q̄_{l−2}` term carried on `x² + y² + z²` (homogeneous like the generated code, see
+    // `recurrence::basis_homogeneous`): 270 against 645 instructions at `L = 8` on x86-64,
+    // 2.5× the floor against 5.8×; f32 error 1.5e-6 at `L = 8` against 8.4e-7, within the
+    // per-band bound. At `L ≤ 4` it is no faster and misses the 4e-7 bar (5.3e-7 at `L = 4`).
+    // Without such vectors (the Cortex-M4F) every lane is an instruction and the chunks compute
+    // up to 3 unused lanes per band, so the generated code stays there, and for `f64`.
     if crate::real::SIMD_FLOATS && core::mem::size_of::<T>() == 4 && (36..=81).contains(&N) {
         return recurrence::basis_homogeneous(x, y, z, out);
     }

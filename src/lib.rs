@@ -80,8 +80,8 @@
 //! factorials, so nothing overflows or loses precision at high `l`); see [`basis_into`].
 //! Band limits up to 8 run generated straight-line code (`src/generated/eval.rs`, produced by
 //! `codegen/`; in `f32` at `L = 4` on x86-64 an SSE kernel and at `5 ≤ L ≤ 8` on SIMD targets
-//! the banded recurrence compute the same homogeneous polynomials), higher ones a loop over a table computed at compile time for that
-//! `L` only.
+//! the banded recurrence compute the same homogeneous polynomials), higher ones a loop over a
+//! table computed at compile time for that `L` only.
 //!
 //! ## Precision and math backends
 //!

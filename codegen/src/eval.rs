@@ -115,6 +115,23 @@ fn table(s: &mut String, lmax: usize) {
         writeln!(s, "    ],").unwrap();
     }
     writeln!(s, "];").unwrap();
+    // `Q̄_4^0 = c₂ t² + c₁ t u + c₀ u²` has two real positive roots `σ` in `s = t/u` (`P_4` has
+    // four real zeros), so it factors as `c₂ (t − σ₁u)(t − σ₂u)`; a kernel can then multiply
+    // two linear forms instead of adding a `u²` term. In double-double, then rounded.
+    let c = homogeneous(&column(0, 4)[4], 4);
+    let d = (c[1] * c[1] - Dd::from_int(4) * c[2] * c[0]).sqrt();
+    let two_c2 = Dd::from_int(2) * c[2];
+    let (s1, s2) = ((d - c[1]) / two_c2, (-c[1] - d) / two_c2);
+    writeln!(
+        s,
+        "\n/// The roots `σ₁ > σ₂ > 0` of `c₂ s² + c₁ s + c₀` for `Q̄_4^0 = c₂ t² + c₁ t u + c₀ u²`\n\
+         /// (`HOMOGENEOUS[4][0]`), so that `Q̄_4^0 = c₂ (t − σ₁u)(t − σ₂u)`.\n\
+         #[cfg_attr(not(target_arch = \"x86_64\"), allow(dead_code))]\n\
+         pub(crate) const Q40_ROOTS: (f64, f64) = ({}, {});",
+        lit(s1),
+        lit(s2)
+    )
+    .unwrap();
 }
 
 /// The coefficients `d_j` of `Q̄_l^m(z) = Σ_j d_j z^j` (unit sphere), for `l = m..=lmax`,

@@ -28,8 +28,8 @@
 //!   factored as `c(t − σ₁u)(t − σ₂u)` (the roots `σ` are real and positive because `P_4`
 //!   has four real zeros), so its second factor rides in the monomial lane of `Y_40` and no
 //!   `u²` term is needed. The rows `A, B` and the constants are built at compile time from
-//!   the generated [`HOMOGENEOUS`](crate::generated::eval::HOMOGENEOUS) table, the roots by a
-//!   compile-time square root: one source for the numbers.
+//!   the generated [`HOMOGENEOUS`](crate::generated::eval::HOMOGENEOUS) table and the roots
+//!   from the same generator (double-double, then rounded): one source for the numbers.
 //!
 //! That is about 50 arithmetic and shuffle instructions for the 25 outputs (73 in all with
 //! moves, loads and stores), against about 130 from the scalar `basis_l4`, which LLVM's SLP
@@ -56,34 +56,8 @@ mod kernel {
         _mm_shuffle_ps, _mm_unpackhi_ps, _mm_unpacklo_ps, _mm_xor_ps,
     };
 
-    use crate::generated::eval::HOMOGENEOUS;
+    use crate::generated::eval::{HOMOGENEOUS, Q40_ROOTS as ROOTS};
     use crate::sse::{lanes, pick, vector};
-
-    /// `√v`, `v ≥ 1`, at compile time: Newton's iteration from `v ≥ √v` falls monotonically
-    /// until rounding stops it.
-    const fn sqrt(v: f64) -> f64 {
-        assert!(v >= 1.0);
-        let mut r = v;
-        loop {
-            let next = 0.5 * (r + v / r);
-            if next >= r {
-                return r;
-            }
-            r = next;
-        }
-    }
-
-    /// The roots `σ₁ > σ₂ > 0` of `c s² + c' s + c''` for `q_4^0 = c t² + c' t u + c'' u²`,
-    /// so that `q_4^0 = c(t − σ₁u)(t − σ₂u)`.
-    pub(super) const ROOTS: (f64, f64) = {
-        let [c2, c1, c0] = [
-            HOMOGENEOUS[4][0][2],
-            HOMOGENEOUS[4][0][1],
-            HOMOGENEOUS[4][0][0],
-        ];
-        let d = sqrt(c1 * c1 - 4.0 * c2 * c0);
-        ((-c1 + d) / (2.0 * c2), (-c1 - d) / (2.0 * c2))
-    };
 
     /// `Q̄_l^m` over `z^p` as `[A, B]` of `A·t + B·u` (`n = 1`), and for `q_4^0` its factor
     /// `c(t − σ₁u)`.
@@ -214,7 +188,7 @@ mod tests {
     use std::vec::Vec;
 
     use super::basis_l4;
-    use crate::generated::eval::{basis_l4 as generated, HOMOGENEOUS};
+    use crate::generated::eval::{basis_l4 as generated, HOMOGENEOUS, Q40_ROOTS};
 
     /// Unit vectors on a golden-angle spiral (no coordinate exactly zero), the axes, and
     /// points 1e-3 … 1e-30 from a pole, rounded to `f32`.
@@ -253,7 +227,7 @@ mod tests {
     #[test]
     fn roots_factor_q40() {
         let [c0, c1, c2] = HOMOGENEOUS[4][0];
-        let (s1, s2) = super::kernel::ROOTS;
+        let (s1, s2) = Q40_ROOTS;
         assert!(s1 > s2 && s2 > 0.0, "two positive roots: {s1}, {s2}");
         // Both are roots to within the rounding of evaluating the quadratic (|terms| ≤ 8).
         for s in [s1, s2] {

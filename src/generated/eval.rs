@@ -523,3 +523,8 @@ pub(crate) const HOMOGENEOUS: [[[f64; 3]; 5]; 5] = [
         [0.6258357354491761, 0.0, 0.0],
     ],
 ];
+
+/// The roots `σ₁ > σ₂ > 0` of `c₂ s² + c₁ s + c₀` for `Q̄_4^0 = c₂ t² + c₁ t u + c₀ u²`
+/// (`HOMOGENEOUS[4][0]`), so that `Q̄_4^0 = c₂ (t − σ₁u)(t − σ₂u)`.
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+pub(crate) const Q40_ROOTS: (f64, f64) = (2.869306393762915, 0.1306936062370847);

@@ -504,8 +504,8 @@ mod kernel {
                 _mm_setr_ps(1.0, 1.0, 4.0 * (a * b), 0.0),
             );
             // `[1, x, x², x³]`: the scales of lanes `j = 0…3`, i.e. `m = 2j` and `2j + 1`.
-            let lanes = |x: f32| _mm_setr_ps(1.0, x, x * x, x * x * x);
-            let (qe, ie) = (lanes(q), lanes(ih * ih));
+            let cubic = |x: f32| _mm_setr_ps(1.0, x, x * x, x * x * x);
+            let (qe, ie) = (cubic(q), cubic(ih * ih));
             let (qo, io) = (
                 _mm_mul_ps(qe, _mm_set1_ps(q)),
                 _mm_mul_ps(ie, _mm_set1_ps(ih)),
