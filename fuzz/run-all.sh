@@ -3,9 +3,10 @@
 # Usage: fuzz/run-all.sh [SECONDS]   (from anywhere; needs the nightly toolchain; installs
 # cargo-fuzz if it is missing). Honours CARGO_TARGET_DIR.
 #
-# `-s none`: no AddressSanitizer. The harness has no `unsafe` and the crate two blocks, each a
-# call into safe SSE2 intrinsics that touch memory only through references
-# (src/rotation/zxzxz_sse.rs, src/eval/sse.rs), so ASan could only re-find what Rust's own
+# `-s none`: no AddressSanitizer. The harness has no `unsafe` and the crate five blocks: calls
+# into `#[target_feature]` code that touches memory only through references
+# (src/rotation/zxzxz_sse.rs, src/eval/sse.rs, src/cpu.rs) and CPUID/XGETBV, which touch none
+# (src/cpu.rs), so ASan could only re-find what Rust's own
 # checks (bounds, overflow: cargo-fuzz builds with debug assertions) already turn into panics;
 # without it the targets ran 3–4× more inputs per second (measured: direction 51 k/s against 15 k/s, accumulator 78 k/s against 20 k/s).
 set -euo pipefail

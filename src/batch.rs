@@ -16,6 +16,13 @@
 //! recurrence on `Q̄_l^m`, bit-identical to it, measured 1.6–1.8× slower here at `L = 12, 16`,
 //! which is why the batch does not use it).
 //!
+//! On x86-64 both functions run a copy of their loops compiled for AVX where the processor and
+//! the operating system support it (checked once at run time, `cpu.rs`): 256-bit registers hold
+//! twice the directions of the baseline target's SSE2, and the batches take 0.5–0.7× the time of
+//! the SSE2 copy (`L = 4`–`32`, f32 and f64; README), with bit-identical results (no operation is
+//! fused or reordered; tested). Other targets, and x86-64 processors without AVX, run the plain
+//! copy.
+//!
 //! Within a subnormal distance of a pole (`x`, `y` subnormal) the `m ≠ 0` values are
 //! themselves subnormal, and [`basis_batch`] forms them from subnormal values, each step
 //! rounding to the subnormal grid: their absolute error can reach a few hundred smallest
@@ -27,6 +34,7 @@
 //!
 //! [`basis_into`]: crate::basis_into
 
+use crate::cpu::{dispatch, Kernel};
 use crate::recurrence::{basis_lanes, basis_rows_all};
 use crate::{Error, Real, Sh};
 
@@ -124,7 +132,13 @@ pub fn basis_batch<T: Real, const N: usize>(
     if Some(out.len()) != N.checked_mul(k) {
         return Err(Error::SizeMismatch);
     }
-    basis_rows_all::<T, N>(x, y, z, out);
+    dispatch(Batch::<T, N> {
+        f: None,
+        x,
+        y,
+        z,
+        out,
+    });
     Ok(())
 }
 
@@ -150,8 +164,36 @@ pub fn eval_batch<T: Real, const N: usize>(
     if out.len() != k {
         return Err(Error::SizeMismatch);
     }
-    with_block_width!(T, eval_blocks(f, x, y, z, out));
+    dispatch(Batch {
+        f: Some(f),
+        x,
+        y,
+        z,
+        out,
+    });
     Ok(())
+}
+
+/// A checked batch call, for [`dispatch`]: the basis rows of [`basis_batch`] (`f = None`) or
+/// the values of `f` ([`eval_batch`]).
+struct Batch<'a, T, const N: usize> {
+    f: Option<&'a Sh<T, N>>,
+    x: &'a [T],
+    y: &'a [T],
+    z: &'a [T],
+    out: &'a mut [T],
+}
+
+impl<T: Real, const N: usize> Kernel for Batch<'_, T, N> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let Self { f, x, y, z, out } = self;
+        match f {
+            None => basis_rows_all::<T, N>(x, y, z, out),
+            Some(f) => with_block_width!(T, eval_blocks(f, x, y, z, out)),
+        }
+    }
 }
 
 #[inline(always)]
@@ -174,4 +216,82 @@ fn eval_blocks<T: Real, const N: usize, const W: usize>(
             store(o, w, &acc);
         }
     });
+}
+
+#[cfg(all(test, target_arch = "x86_64", not(target_env = "sgx")))]
+mod tests {
+    extern crate std;
+    use super::{dispatch, Batch, Kernel};
+    use crate::{Real, Sh};
+    use std::vec::Vec;
+
+    /// Directions that reach every branch of the arithmetic: generic points on and off the
+    /// sphere, the poles, subnormal distances from them, huge and tiny vectors, NaN and a
+    /// ragged tail (the length is not a multiple of 8).
+    fn inputs<T: Real>() -> [Vec<T>; 3] {
+        let mut d: Vec<[f64; 3]> = (0..211)
+            .map(|j| {
+                let t = 0.37 * j as f64;
+                let z = libm::cos(0.71 * t);
+                let s = libm::sqrt(1.0 - z * z) * (1.0 + 0.002 * (j % 7) as f64);
+                [s * libm::cos(t), s * libm::sin(t), z]
+            })
+            .collect();
+        d.extend([
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+            [1e-310, -3e-310, 1.0],
+            [1e15, -2e15, 3e15],
+            [1e-20, 2e-20, -1e-20],
+            [f64::NAN, 0.5, 0.5],
+        ]);
+        let col = |c: usize| d.iter().map(|v| T::from_f64(v[c])).collect();
+        [col(0), col(1), col(2)]
+    }
+
+    fn same_bits<T: Real>(a: &[T], b: &[T]) -> bool {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(a, b)| a.to_f64().to_bits() == b.to_f64().to_bits())
+    }
+
+    /// The AVX copy and the plain (SSE2) copy of each batch kernel return the same bits: the
+    /// compiler may only widen the registers, never reorder or fuse the operations.
+    fn check<T: Real, const N: usize>() {
+        assert_eq!(crate::cpu::x86::avx(), std::is_x86_feature_detected!("avx"));
+        assert!(
+            crate::cpu::x86::avx(),
+            "this test compares the AVX copy with the plain one; run it on an AVX machine"
+        );
+        let [x, y, z] = inputs::<T>();
+        let f = Sh::<T, N>::from_array(core::array::from_fn(|i| {
+            T::from_f64(1.0 / (1.0 + i as f64))
+        }));
+        // The basis rows (`N` per direction), then `f`'s values (one per direction).
+        for (f, rows) in [(None, N), (Some(&f), 1)] {
+            let k = x.len();
+            let mut plain = std::vec![T::ZERO; rows * k];
+            let mut wide = std::vec![T::ONE; rows * k];
+            let job = |out| Batch {
+                f,
+                x: &x,
+                y: &y,
+                z: &z,
+                out,
+            };
+            job(&mut plain).run();
+            dispatch(job(&mut wide));
+            assert!(same_bits(&plain, &wide), "N = {N}, f: {}", f.is_some());
+        }
+    }
+
+    #[test]
+    fn the_avx_copies_match_the_plain_ones_bit_for_bit() {
+        check::<f32, 4>();
+        check::<f32, 25>();
+        check::<f32, 289>();
+        check::<f64, 25>();
+        check::<f64, 289>();
+    }
 }

@@ -51,7 +51,8 @@
 //! rule, cube maps, lat-long maps, least squares), [`light`], [`zonal`] (zonal harmonics,
 //! convolution, irradiance), [`window`] (deringing), [`advisor`] (`const fn` band choice),
 //! [`rotation`] (the sampling `A⁻¹` method and the Ivanic–Ruedenberg recurrence), [`batch`]
-//! (many directions per step), [`complex`].
+//! (many directions per step, compiled a second time for AVX and picked at run time on x86-64),
+//! [`complex`].
 //!
 //! ## Convention
 //!
@@ -121,6 +122,7 @@ pub mod advisor;
 pub mod batch;
 pub mod complex;
 mod convention;
+mod cpu;
 mod direction;
 mod error;
 mod eval;

@@ -521,8 +521,8 @@ const Y1: f64 = 0.488_602_511_902_919_9;
 /// written one or two passes before, so they are still in L1 at any `L` (band by band, the
 /// rows of band `l − 2` are `2·(2l−1)` rows back: 60 KiB at `L = 16`, `K = 256`, out of L1),
 /// and the pass computes `a_lm·z` once for both signs. An interior pair then costs 5 multiplies
-/// and 2 subtractions for 2 outputs — on baseline x86-64 (no FMA, two multiply pipes) the
-/// multiplies are the bound. Each value is formed by exactly the operations listed above, in
+/// and 2 subtractions for 2 outputs — with no FMA (baseline x86-64, and the AVX copy of
+/// `batch.rs`, which enables AVX only) the two multiply pipes are the bound. Each value is formed by exactly the operations listed above, in
 /// that order, whatever the order of the rows, so the results do not depend on it.
 #[inline(always)]
 pub(crate) fn basis_rows_all<T: Real, const N: usize>(x: &[T], y: &[T], z: &[T], out: &mut [T]) {

@@ -1,10 +1,11 @@
 //! Evaluation of arbitrary coefficient vectors at directions from raw floats, every unrolled
-//! band limit and the recurrence: finite and within the triangle-inequality bound.
+//! band limit and the recurrence: finite and within the triangle-inequality bound; and the
+//! batches at directions taken from the same floats, against single-direction evaluation.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 use shkernel::{coeff_count, Direction};
-use shkernel_fuzz::{check_basis, check_eval};
+use shkernel_fuzz::{check_basis, check_batch, check_eval};
 
 fuzz_target!(|input: (u8, [f32; 3], [f64; 3], Vec<f32>, Vec<f64>)| {
     let (sel, v, w, a, b) = input;
@@ -39,5 +40,18 @@ fuzz_target!(|input: (u8, [f32; 3], [f64; 3], Vec<f32>, Vec<f64>)| {
                 check_basis::<f64, { coeff_count(64) }>(d, 1.0);
             }
         }
+    }
+    // Up to 19 directions (ragged against the 8- and 4-lane blocks) from the coefficients.
+    fn dirs<T: shkernel::Real>(c: &[T]) -> Vec<Direction<T>> {
+        c.chunks_exact(3)
+            .take(19)
+            .filter_map(|c| Direction::new(c[0], c[1], c[2]).ok())
+            .collect()
+    }
+    match sel / 12 % 4 {
+        0 => check_batch::<f32, { coeff_count(4) }>(&a, max32, &dirs(&a)),
+        1 => check_batch::<f32, { coeff_count(16) }>(&a, max32, &dirs(&a)),
+        2 => check_batch::<f64, { coeff_count(4) }>(&b, max64, &dirs(&b)),
+        _ => check_batch::<f64, { coeff_count(16) }>(&b, max64, &dirs(&b)),
     }
 });

@@ -98,12 +98,9 @@ pub fn subnormal<T: Real>() -> f64 {
     }
 }
 
-/// `f(d)` finite and within `Σ|a_i|(B_l + e_l)·(1 + 2Nε)`, plus `2N` smallest subnormals for
-/// the absolute rounding of products and sums that underflow.
-pub fn check_eval<T: Real, const N: usize>(a: &[T], max: T, d: Direction<T>) {
-    let mut it = sanitize(a, max).chain(core::iter::repeat(T::ZERO));
-    let f = Sh::<T, N>::from_array(core::array::from_fn(|_| it.next().unwrap_or(T::ZERO)));
-    let v = f.eval(d).to_f64();
+/// `Σ|a_i|(B_l + e_l)·(1 + 2Nε)` plus `2N` smallest subnormals (the absolute rounding of
+/// products and sums that underflow): a bound on `|f(d)|` for any unit `d`.
+fn eval_bound<T: Real, const N: usize>(f: &Sh<T, N>) -> f64 {
     let mut bound = 0.0;
     for l in 0..=Sh::<T, N>::L {
         for i in l * l..(l + 1) * (l + 1) {
@@ -111,9 +108,58 @@ pub fn check_eval<T: Real, const N: usize>(a: &[T], max: T, d: Direction<T>) {
         }
     }
     bound *= 1.0 + 2.0 * N as f64 * T::EPSILON.to_f64();
-    bound += 2.0 * N as f64 * subnormal::<T>();
+    bound + 2.0 * N as f64 * subnormal::<T>()
+}
+
+/// `f(d)` finite and within [`eval_bound`].
+pub fn check_eval<T: Real, const N: usize>(a: &[T], max: T, d: Direction<T>) {
+    let mut it = sanitize(a, max).chain(core::iter::repeat(T::ZERO));
+    let f = Sh::<T, N>::from_array(core::array::from_fn(|_| it.next().unwrap_or(T::ZERO)));
+    let v = f.eval(d).to_f64();
+    let bound = eval_bound(&f);
     assert!(
         v.is_finite() && v.abs() <= bound,
         "{d:?}: f = {v}, bound {bound}"
     );
+}
+
+/// `batch::basis_batch` and `batch::eval_batch` at the directions `d` (on x86-64 with AVX, the
+/// AVX copy): every `Y_lm` within `2e_l` of `Sh::basis` (each is within `e_l` of the true value)
+/// plus 1000 smallest subnormals (the batch's documented absolute error within a subnormal
+/// distance of a pole), and every `f(d_j)` finite and within [`eval_bound`].
+pub fn check_batch<T: Real, const N: usize>(a: &[T], max: T, d: &[Direction<T>]) {
+    let (x, y, z): (Vec<T>, Vec<T>, Vec<T>) = (
+        d.iter().map(|d| d.x()).collect(),
+        d.iter().map(|d| d.y()).collect(),
+        d.iter().map(|d| d.z()).collect(),
+    );
+    let k = d.len();
+    let mut out = vec![T::ZERO; N * k];
+    shkernel::batch::basis_batch::<T, N>(&x, &y, &z, &mut out).expect("lengths agree");
+    for (j, &dj) in d.iter().enumerate() {
+        let want = Sh::<T, N>::basis(dj);
+        for l in 0..=Sh::<T, N>::L {
+            let tol = 2.0 * band_err::<T>(l) + 1000.0 * subnormal::<T>();
+            for i in l * l..(l + 1) * (l + 1) {
+                let (got, want) = (out[i * k + j].to_f64(), want[i].to_f64());
+                assert!(
+                    (got - want).abs() <= tol,
+                    "{dj:?} L={} i={i}: batch {got}, basis {want}",
+                    Sh::<T, N>::L
+                );
+            }
+        }
+    }
+    let mut it = sanitize(a, max).chain(core::iter::repeat(T::ZERO));
+    let f = Sh::<T, N>::from_array(core::array::from_fn(|_| it.next().unwrap_or(T::ZERO)));
+    let mut vals = vec![T::ZERO; k];
+    shkernel::batch::eval_batch(&f, &x, &y, &z, &mut vals).expect("lengths agree");
+    let bound = eval_bound(&f);
+    for (v, dj) in vals.iter().zip(d) {
+        let v = v.to_f64();
+        assert!(
+            v.is_finite() && v.abs() <= bound,
+            "{dj:?}: f = {v}, bound {bound}"
+        );
+    }
 }
