@@ -232,9 +232,9 @@ mod tests {
         let mut d: Vec<[f64; 3]> = (0..211)
             .map(|j| {
                 let t = 0.37 * j as f64;
-                let z = libm::cos(0.71 * t);
-                let s = libm::sqrt(1.0 - z * z) * (1.0 + 0.002 * (j % 7) as f64);
-                [s * libm::cos(t), s * libm::sin(t), z]
+                let z = (0.71 * t).cos();
+                let s = (1.0 - z * z).sqrt() * (1.0 + 0.002 * (j % 7) as f64);
+                [s * t.cos(), s * t.sin(), z]
             })
             .collect();
         d.extend([

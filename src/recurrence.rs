@@ -522,8 +522,9 @@ const Y1: f64 = 0.488_602_511_902_919_9;
 /// rows of band `l − 2` are `2·(2l−1)` rows back: 60 KiB at `L = 16`, `K = 256`, out of L1),
 /// and the pass computes `a_lm·z` once for both signs. An interior pair then costs 5 multiplies
 /// and 2 subtractions for 2 outputs — with no FMA (baseline x86-64, and the AVX copy of
-/// `batch.rs`, which enables AVX only) the two multiply pipes are the bound. Each value is formed by exactly the operations listed above, in
-/// that order, whatever the order of the rows, so the results do not depend on it.
+/// `batch.rs`, which enables AVX only) the two multiply pipes are the bound. Each value is
+/// formed by exactly the operations listed above, in that order, whatever the order of the
+/// rows, so the results do not depend on it.
 #[inline(always)]
 pub(crate) fn basis_rows_all<T: Real, const N: usize>(x: &[T], y: &[T], z: &[T], out: &mut [T]) {
     let ta = T::pick(const { &Table::<N>::A_F32 }, const { &Table::<N>::A_F64 });
