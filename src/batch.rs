@@ -185,7 +185,6 @@ struct Batch<'a, T, const N: usize> {
 }
 
 impl<T: Real, const N: usize> Kernel for Batch<'_, T, N> {
-    type Output = ();
     #[inline(always)]
     fn run(self) {
         let Self { f, x, y, z, out } = self;

@@ -24,15 +24,14 @@
 /// `run` must be `#[inline(always)]`: the AVX copy exists only if its body is inlined into
 /// `x86::run_avx`, which carries the `target_feature` attribute.
 pub(crate) trait Kernel {
-    /// What the kernel returns.
-    type Output;
-    /// Run the kernel (the same operations whichever copy runs).
-    fn run(self) -> Self::Output;
+    /// Run the kernel (the same operations whichever copy runs); it writes its results
+    /// through the references it holds.
+    fn run(self);
 }
 
 /// Run `k`, compiled for AVX where this processor and its OS support AVX.
 #[inline(always)]
-pub(crate) fn dispatch<K: Kernel>(k: K) -> K::Output {
+pub(crate) fn dispatch<K: Kernel>(k: K) {
     #[cfg(all(target_arch = "x86_64", not(target_env = "sgx")))]
     if !cfg!(target_feature = "avx") && x86::avx() {
         // SAFETY: `run_avx` needs AVX, and `avx()` has just checked that the processor has it
@@ -51,7 +50,7 @@ pub(crate) mod x86 {
 
     /// `k.run()` compiled with AVX enabled.
     #[target_feature(enable = "avx")]
-    pub(super) fn run_avx<K: Kernel>(k: K) -> K::Output {
+    pub(super) fn run_avx<K: Kernel>(k: K) {
         k.run()
     }
 
