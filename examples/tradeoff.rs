@@ -4,8 +4,9 @@
 //! One row per configuration (operation × L × precision × backend × method × summation): the
 //! median time per operation in ns and as a multiple of the floor kernel (one multiply-add and
 //! store per coefficient, `benches/common`; for rotations one per band-matrix entry,
-//! `Σ(2l+1)²`) timed in the same run, and the error against an
-//! independent reference:
+//! `Σ(2l+1)²`) timed in the same run, over the pairs of batches that ran with no other thread
+//! on the core (see `common::contention_probe`; the column "quiet pairs" says how many), and
+//! the error against an independent reference:
 //! * evaluation: max abs error against the mpmath reference values in `tests/data` (60+ digits,
 //!   a different algorithm), over its raw input triples normalised by the row's backend;
 //! * projection: relative coefficient error `‖a − a_exact‖/‖a_exact‖` of a cube map (6×128²) of
@@ -27,7 +28,9 @@ use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use common::{basis_call_dir, directions, eval_call_dir, floor, floor_args, raw_call_arr};
+use common::{
+    basis_call_dir, contention_probe, directions, eval_call_dir, floor, floor_args, raw_call_arr,
+};
 use reference::{read_reference, Record};
 use shkernel::project::{texel_direction, Face};
 use shkernel::rotation::block_len;
@@ -44,32 +47,108 @@ struct Row {
     backend: &'static str,
     method: &'static str,
     sum: &'static str,
-    /// Median time of one operation.
-    ns: f64,
-    /// The floor's time for the same number of outputs in the same run.
-    floor_ns: f64,
-    /// Median of the per-batch ratios to the floor (see [`Ctx::time`]).
-    ratio: f64,
+    /// The timed pairs of batches of each pass (see [`Ctx::time`]), summarised by
+    /// [`Row::summary`].
+    passes: Vec<Timing>,
     error: f64,
     truncation: Option<f64>,
 }
 
-/// What [`Ctx::time`] measures.
+/// One row's timing as reported: its fastest pass, summarised over the pairs that ran on a core
+/// of their own.
+struct Summary {
+    /// Median time of one operation.
+    ns: f64,
+    /// The floor's time for the same number of outputs in the same pairs.
+    floor_ns: f64,
+    /// Median of the per-pair ratios to the floor.
+    ratio: f64,
+    /// Quiet pairs, of all pairs timed, over every pass.
+    quiet: usize,
+    pairs: usize,
+    /// Whether the reported pass had too few quiet pairs and used all of them.
+    fallback: bool,
+}
+
+/// A pair counts as quiet when both of its probes took at most this multiple of the run's
+/// reference probe time, the 1st percentile of all probes (not the minimum, which a single
+/// outlier would set). Measured here (Zen 5, a shared host; see the README): the probe's times
+/// fall into a quiet cluster within about 1.2× of the reference and contended ones at
+/// 1.4–1.8×, so the threshold sits between them.
+const QUIET: f64 = 1.3;
+
+/// A pass falls back to all its pairs when fewer than this many are quiet.
+const MIN_QUIET: usize = 3;
+
+impl Timing {
+    /// Medians over the quiet pairs (see [`QUIET`]), or over all pairs if too few are quiet;
+    /// `reference` is the run's reference probe time.
+    fn summary(&self, reference: f64) -> Summary {
+        let all = &self.0;
+        let quiet: Vec<Pair> = all
+            .iter()
+            .copied()
+            .filter(|p| p.probe <= QUIET * reference)
+            .collect();
+        let n = quiet.len();
+        let fallback = n < MIN_QUIET;
+        let used = if fallback { all.clone() } else { quiet };
+        let median = |f: &dyn Fn(&Pair) -> f64| {
+            let mut v: Vec<f64> = used.iter().map(f).collect();
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        Summary {
+            ns: median(&|p| p.ns),
+            floor_ns: median(&|p| p.floor_ns),
+            ratio: median(&|p| p.ns / p.floor_ns),
+            quiet: n,
+            pairs: all.len(),
+            fallback,
+        }
+    }
+}
+
+impl Row {
+    /// The pass with the lowest time (a neighbour on the core only ever adds time, so the
+    /// fastest pass is the one least disturbed; chosen by the operation's time, not the ratio,
+    /// which a slow floor would lower), with the quiet-pair counts of all passes.
+    fn summary(&self, reference: f64) -> Summary {
+        let each: Vec<Summary> = self.passes.iter().map(|t| t.summary(reference)).collect();
+        let (quiet, pairs) = each
+            .iter()
+            .fold((0, 0), |(q, n), s| (q + s.quiet, n + s.pairs));
+        let best = each
+            .into_iter()
+            .min_by(|a, b| a.ns.total_cmp(&b.ns))
+            .expect("at least one pass");
+        Summary {
+            quiet,
+            pairs,
+            ..best
+        }
+    }
+}
+
+/// One pair of batches timed by [`Ctx::time`]: the operation's and the floor's time per call,
+/// and the slower of the [`contention_probe`]s taken just before and just after the pair.
 #[derive(Clone, Copy)]
-struct Timing {
+struct Pair {
     ns: f64,
     floor_ns: f64,
-    ratio: f64,
+    probe: f64,
 }
+
+/// What [`Ctx::time`] measures: every pair, kept until the run's reference probe time is known.
+struct Timing(Vec<Pair>);
 
 impl Timing {
     /// Per item, for a call that processes `k` items (a batch, a cube map's texels).
-    fn per(self, k: f64) -> Self {
-        Timing {
-            ns: self.ns / k,
-            ratio: self.ratio / k,
-            ..self
+    fn per(mut self, k: f64) -> Self {
+        for p in &mut self.0 {
+            p.ns /= k;
         }
+        self
     }
 }
 
@@ -79,6 +158,10 @@ struct Ctx {
     rows: Vec<Row>,
 }
 
+/// Passes over every configuration (1 in quick mode): each row reports its fastest pass, so a
+/// neighbour that shares the core for a stretch of one pass does not set it.
+const PASSES: usize = 2;
+
 impl Ctx {
     fn wants(&self, l: usize) -> bool {
         !self.quick || matches!(l, 1 | 2 | 4 | 8 | 16)
@@ -86,9 +169,9 @@ impl Ctx {
 
     /// Time `f` against the floor at `N` outputs in precision `T`, batches of the two
     /// alternating so that both see the same machine load: batches of calls sized to about 1/15
-    /// of the budget each (at least one call), 15 pairs (5 in quick mode). Reports the median
-    /// time per call of each and the median of the per-pair ratios (robust to another process
-    /// slowing a stretch of pairs).
+    /// of the budget each (at least one call), 15 pairs (5 in quick mode), each pair between two
+    /// [`contention_probe`]s. [`Row::summary`] reports the medians over the pairs during which
+    /// no other thread shared the core, of the row's fastest pass.
     fn time<T: Real, const N: usize>(&self, mut f: impl FnMut()) -> Timing {
         let (x, y) = floor_args::<T>();
         let mut out = [T::ZERO; N];
@@ -101,29 +184,32 @@ impl Ctx {
             ((per / t0.elapsed().as_secs_f64().max(1e-9)) as usize).clamp(1, 1 << 24)
         };
         let (nf, nl) = (calls(&mut f), calls(&mut fl));
-        let run = |g: &mut dyn FnMut(), n: usize| {
+        // Generic, not `dyn`, so that `g` is inlined into the loop as criterion's `iter` inlines
+        // it: an indirect call per iteration would add its instructions to a throughput-bound
+        // kernel's time but hide under the latency-bound floor's.
+        fn run(g: &mut impl FnMut(), n: usize) -> f64 {
             let s = Instant::now();
             for _ in 0..n {
                 g();
             }
             s.elapsed().as_secs_f64() * 1e9 / n as f64
-        };
-        let (mut a, mut b, mut r) = (Vec::new(), Vec::new(), Vec::new());
+        }
+        // The faster of two back-to-back probes, so that a timer interrupt landing in one
+        // does not mark a quiet pair as shared.
+        let probe = || contention_probe().min(contention_probe());
+        let mut timing = Timing(Vec::with_capacity(pairs));
+        let mut before = probe();
         for _ in 0..pairs {
-            let (tf, tl) = (run(&mut f, nf), run(&mut fl, nl));
-            a.push(tf);
-            b.push(tl);
-            r.push(tf / tl);
+            let (ns, floor_ns) = (run(&mut f, nf), run(&mut fl, nl));
+            let after = probe();
+            timing.0.push(Pair {
+                ns,
+                floor_ns,
+                probe: before.max(after),
+            });
+            before = after;
         }
-        let median = |mut v: Vec<f64>| {
-            v.sort_by(f64::total_cmp);
-            v[v.len() / 2]
-        };
-        Timing {
-            ns: median(a),
-            floor_ns: median(b),
-            ratio: median(r),
-        }
+        timing
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -137,16 +223,25 @@ impl Ctx {
         error: f64,
         truncation: Option<f64>,
     ) {
+        let (l, prec) = (Sh::<T, N>::L, T::NAME);
+        let key = (op, l, prec, backend, method, sum);
+        if let Some(r) = self
+            .rows
+            .iter_mut()
+            .find(|r| (r.op, r.l, r.prec, r.backend, r.method, r.sum) == key)
+        {
+            // A later pass: the error is the same computation again.
+            r.passes.push(t);
+            return;
+        }
         self.rows.push(Row {
             op,
-            l: Sh::<T, N>::L,
-            prec: T::NAME,
+            l,
+            prec,
             backend,
             method,
             sum,
-            ns: t.ns,
-            floor_ns: t.floor_ns,
-            ratio: t.ratio,
+            passes: vec![t],
             error,
             truncation,
         });
@@ -480,7 +575,13 @@ fn fmt_e(e: f64) -> String {
     }
 }
 
-const COLUMNS: [&str; 11] = [
+/// A row with its timing summarised.
+struct Report<'a> {
+    row: &'a Row,
+    t: Summary,
+}
+
+const COLUMNS: [&str; 12] = [
     "operation",
     "L",
     "prec",
@@ -492,28 +593,35 @@ const COLUMNS: [&str; 11] = [
     "error",
     "truncation",
     "floor ns",
+    "quiet pairs",
 ];
 
 /// One row's cells, in [`COLUMNS`] order, shared by the table and the CSV.
-fn cells(r: &Row) -> [String; 11] {
+fn cells(r: &Report) -> [String; 12] {
     [
-        r.op.to_string(),
-        r.l.to_string(),
-        r.prec.to_string(),
-        r.backend.to_string(),
-        r.method.to_string(),
-        r.sum.to_string(),
-        format!("{:.1}", r.ns),
-        format!("{:.2}", r.ratio),
-        fmt_e(r.error),
-        r.truncation.map_or("-".into(), fmt_e),
-        format!("{:.1}", r.floor_ns),
+        r.row.op.to_string(),
+        r.row.l.to_string(),
+        r.row.prec.to_string(),
+        r.row.backend.to_string(),
+        r.row.method.to_string(),
+        r.row.sum.to_string(),
+        format!("{:.1}", r.t.ns),
+        format!("{:.2}", r.t.ratio),
+        fmt_e(r.row.error),
+        r.row.truncation.map_or("-".into(), fmt_e),
+        format!("{:.1}", r.t.floor_ns),
+        format!(
+            "{}/{}{}",
+            r.t.quiet,
+            r.t.pairs,
+            if r.t.fallback { " (all used)" } else { "" }
+        ),
     ]
 }
 
-fn table(rows: &[Row]) -> String {
+fn table(rows: &[Report]) -> String {
     let mut s = format!(
-        "| {} |\n|---|---:|---|---|---|---|---:|---:|---:|---:|---:|\n",
+        "| {} |\n|---|---:|---|---|---|---|---:|---:|---:|---:|---:|---:|\n",
         COLUMNS.join(" | ")
     );
     for r in rows {
@@ -522,7 +630,7 @@ fn table(rows: &[Row]) -> String {
     s
 }
 
-fn csv(rows: &[Row]) -> String {
+fn csv(rows: &[Report]) -> String {
     let mut s = COLUMNS.join(",") + "\n";
     for r in rows {
         let _ = writeln!(s, "{}", cells(r).join(","));
@@ -532,7 +640,7 @@ fn csv(rows: &[Row]) -> String {
 
 /// Error vs time on log–log axes, one colour per operation, the Pareto front of each
 /// operation (no other configuration of it both faster and more accurate) joined by a line.
-fn svg(rows: &[Row]) -> String {
+fn svg(rows: &[Report]) -> String {
     const W: f64 = 960.0;
     const H: f64 = 640.0;
     const PAD: f64 = 70.0;
@@ -543,7 +651,7 @@ fn svg(rows: &[Row]) -> String {
     let floor_err = 1e-17;
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for r in rows {
-        let (x, y) = (r.ns.log10(), r.error.max(floor_err).log10());
+        let (x, y) = (r.t.ns.log10(), r.row.error.max(floor_err).log10());
         (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
     }
     let (x0, x1, y0, y1) = (x0.floor(), x1.ceil(), y0.floor(), y1.ceil());
@@ -583,7 +691,7 @@ fn svg(rows: &[Row]) -> String {
         H / 2.0,
         H / 2.0
     );
-    let mut ops: Vec<&str> = rows.iter().map(|r| r.op).collect();
+    let mut ops: Vec<&str> = rows.iter().map(|r| r.row.op).collect();
     ops.dedup();
     ops.sort();
     ops.dedup();
@@ -591,14 +699,14 @@ fn svg(rows: &[Row]) -> String {
         let c = COLOURS[k % COLOURS.len()];
         let mut pts: Vec<(f64, f64, String)> = rows
             .iter()
-            .filter(|r| r.op == *op)
+            .filter(|r| r.row.op == *op)
             .map(|r| {
                 (
-                    r.ns.log10(),
-                    r.error.max(floor_err).log10(),
+                    r.t.ns.log10(),
+                    r.row.error.max(floor_err).log10(),
                     format!(
                         "{} L={} {} {} {} {}",
-                        r.op, r.l, r.prec, r.backend, r.method, r.sum
+                        r.row.op, r.row.l, r.row.prec, r.row.backend, r.row.method, r.row.sum
                     ),
                 )
             })
@@ -663,7 +771,6 @@ fn main() {
             }
         };
     }
-    for_each_l!(eval_l);
     let (f32s, f64s) = (scene_faces::<f32>(), scene_faces::<f64>());
     macro_rules! project_l {
         ($l:literal, $n:literal) => {
@@ -674,7 +781,6 @@ fn main() {
             }
         };
     }
-    for_each_l!(project_l);
     macro_rules! rotation_l {
         ($l:literal, $n:literal) => {
             if ctx.wants($l) && $l <= 16 {
@@ -683,9 +789,41 @@ fn main() {
             }
         };
     }
-    for_each_l!(rotation_l);
+    for _ in 0..if quick { 1 } else { PASSES } {
+        for_each_l!(eval_l);
+        for_each_l!(project_l);
+        for_each_l!(rotation_l);
+    }
 
-    let md = table(&ctx.rows);
+    let mut probes: Vec<f64> = ctx
+        .rows
+        .iter()
+        .flat_map(|r| &r.passes)
+        .flat_map(|t| &t.0)
+        .map(|p| p.probe)
+        .collect();
+    probes.sort_by(f64::total_cmp);
+    let reference = probes[probes.len() / 100];
+    let report: Vec<Report> = ctx
+        .rows
+        .iter()
+        .map(|row| Report {
+            row,
+            t: row.summary(reference),
+        })
+        .collect();
+    let (quiet, pairs) = report
+        .iter()
+        .fold((0, 0), |(q, n), r| (q + r.t.quiet, n + r.t.pairs));
+    let passes = if quick { 1 } else { PASSES };
+    let mut md = table(&report);
+    let _ = writeln!(
+        md,
+        "\nTimes are medians over the pairs of batches that ran with no other thread on the core \
+         (both contention probes within {QUIET}× of the run's 1st percentile): {quiet} of {pairs} pairs. \
+         Each row reports its fastest pass (of {passes}); a pass with fewer than \
+         {MIN_QUIET} quiet pairs uses all of its pairs (marked \"all used\")."
+    );
     println!("{md}");
     let dir = std::env::var_os("CARGO_TARGET_DIR")
         .map(std::path::PathBuf::from)
@@ -694,8 +832,8 @@ fn main() {
     std::fs::create_dir_all(&dir).expect("create the output folder");
     for (name, text) in [
         ("tradeoff.md", md),
-        ("tradeoff.csv", csv(&ctx.rows)),
-        ("pareto.svg", svg(&ctx.rows)),
+        ("tradeoff.csv", csv(&report)),
+        ("pareto.svg", svg(&report)),
     ] {
         std::fs::write(dir.join(name), text).expect("write the report");
     }

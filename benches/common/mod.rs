@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, BenchmarkId, Criterion};
@@ -26,6 +26,44 @@ pub fn floor<T: Real, const N: usize>(x: T, y: T, out: &mut [T; N]) {
 /// The inputs the floor is timed with (`|x| < 1`, see [`floor`]).
 pub fn floor_args<T: Real>() -> (T, T) {
     (T::from_f64(0.5), T::from_f64(0.25))
+}
+
+/// Rounds of [`contention_probe`]: each is 4 vector multiplies, 4 vector adds and 8 integer
+/// operations in 12 independent chains.
+const PROBE_ROUNDS: usize = 1000;
+
+/// The wall time of a fixed amount of register-only work that keeps an idle core's dispatch
+/// and vector pipes about as busy as they get (4 `mulps`, 4 `addps` and 4 xor-rotates per
+/// round, all independent chains; about 3 cycles per round): a probe for another hardware
+/// thread sharing this core.
+///
+/// Why it is needed: the floor is bound by the latency of reloading its own output (a
+/// store-forwarding chain through every call), while the kernels are bound by throughput
+/// (instructions dispatched, vector pipes). When a thread on the sibling of this core (on a
+/// shared host, another tenant's) competes for those, the kernels slow and the floor hardly
+/// does: the `L = 4` evaluation's ratio went from 1.29 to 2.09 here (`benches/contention.rs`),
+/// so a ratio to the floor taken then measures the neighbour, not the kernel. This probe is
+/// throughput-bound in the same resources, so it slows too; a batch timed between two fast
+/// probes most likely had the core to itself (mild contention can slip through). It touches no
+/// memory, which the neighbour also shares.
+#[inline(never)]
+pub fn contention_probe() -> f64 {
+    let (mut m, mut a) = (black_box([1.0f32; 16]), black_box([1.0f32; 16]));
+    let mut g = black_box([1u64, 2, 3, 4]);
+    // `c^1000` and `1000·d` stay far from subnormals and from rounding to a fixed point.
+    let (c, d, k) = black_box((0.999_99f32, 1e-3f32, 0x9E37_79B9_7F4A_7C15u64));
+    let t0 = Instant::now();
+    for _ in 0..PROBE_ROUNDS {
+        for (m, a) in m.iter_mut().zip(&mut a) {
+            *m *= c;
+            *a += d;
+        }
+        for g in &mut g {
+            *g = (*g ^ k).rotate_left(5);
+        }
+    }
+    black_box((m, a, g));
+    t0.elapsed().as_secs_f64()
 }
 
 /// A benchmark group with the short warm-up and measurement times every bench uses (the
