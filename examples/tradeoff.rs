@@ -4,9 +4,9 @@
 //! One row per configuration (operation × L × precision × backend × method × summation): the
 //! median time per operation in ns and as a multiple of the floor kernel (one multiply-add and
 //! store per coefficient, `benches/common`; for rotations one per band-matrix entry,
-//! `Σ(2l+1)²`) timed in the same run, over the pairs of batches that ran with no other thread
-//! on the core (see `common::contention_probe`; the column "quiet pairs" says how many), and
-//! the error against an independent reference:
+//! `Σ(2l+1)²`) timed in the same run, from the faster of two passes over the table and over the
+//! pairs of batches that ran with no other thread on the core (see `common::contention_probe`;
+//! the column "quiet pairs" says how many), and the error against an independent reference:
 //! * evaluation: max abs error against the mpmath reference values in `tests/data` (60+ digits,
 //!   a different algorithm), over its raw input triples normalised by the row's backend;
 //! * projection: relative coefficient error `‖a − a_exact‖/‖a_exact‖` of a cube map (6×128²) of
@@ -80,35 +80,6 @@ const QUIET: f64 = 1.3;
 /// A pass falls back to all its pairs when fewer than this many are quiet.
 const MIN_QUIET: usize = 3;
 
-impl Timing {
-    /// Medians over the quiet pairs (see [`QUIET`]), or over all pairs if too few are quiet;
-    /// `reference` is the run's reference probe time.
-    fn summary(&self, reference: f64) -> Summary {
-        let all = &self.0;
-        let quiet: Vec<Pair> = all
-            .iter()
-            .copied()
-            .filter(|p| p.probe <= QUIET * reference)
-            .collect();
-        let n = quiet.len();
-        let fallback = n < MIN_QUIET;
-        let used = if fallback { all.clone() } else { quiet };
-        let median = |f: &dyn Fn(&Pair) -> f64| {
-            let mut v: Vec<f64> = used.iter().map(f).collect();
-            v.sort_by(f64::total_cmp);
-            v[v.len() / 2]
-        };
-        Summary {
-            ns: median(&|p| p.ns),
-            floor_ns: median(&|p| p.floor_ns),
-            ratio: median(&|p| p.ns / p.floor_ns),
-            quiet: n,
-            pairs: all.len(),
-            fallback,
-        }
-    }
-}
-
 impl Row {
     /// The pass with the lowest time (a neighbour on the core only ever adds time, so the
     /// fastest pass is the one least disturbed; chosen by the operation's time, not the ratio,
@@ -149,6 +120,33 @@ impl Timing {
             p.ns /= k;
         }
         self
+    }
+
+    /// Medians over the quiet pairs (see [`QUIET`]), or over all pairs if too few are quiet;
+    /// `reference` is the run's reference probe time.
+    fn summary(&self, reference: f64) -> Summary {
+        let all = &self.0;
+        let quiet: Vec<Pair> = all
+            .iter()
+            .copied()
+            .filter(|p| p.probe <= QUIET * reference)
+            .collect();
+        let n = quiet.len();
+        let fallback = n < MIN_QUIET;
+        let used = if fallback { all.clone() } else { quiet };
+        let median = |f: &dyn Fn(&Pair) -> f64| {
+            let mut v: Vec<f64> = used.iter().map(f).collect();
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        Summary {
+            ns: median(&|p| p.ns),
+            floor_ns: median(&|p| p.floor_ns),
+            ratio: median(&|p| p.ns / p.floor_ns),
+            quiet: n,
+            pairs: all.len(),
+            fallback,
+        }
     }
 }
 
