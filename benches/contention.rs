@@ -15,7 +15,7 @@
 //! last seconds to minutes, so a criterion run of a few seconds usually falls wholly into one of
 //! them: that is why the README quotes the fastest of several runs next to their median.
 //!
-//! Under `cargo test --benches` it runs for 0.2 s and checks only that every kernel was timed.
+//! Under `cargo test --benches` it runs for 0.2 s and checks only that every window was grouped.
 
 // The band-limit list (`for_each_l!`) is for the other benches.
 #[allow(unused_macros)]
@@ -33,7 +33,7 @@ const CALLS: usize = 5_000;
 /// Directions cycled through, as in `benches/eval.rs`.
 const DIRS: usize = 64;
 
-/// The band limits timed, and so the table's columns.
+/// The band limits timed, and so the table's columns (in step with the `ratio` calls in `main`).
 const LS: [usize; 4] = [2, 4, 8, 16];
 
 /// One window: the probe, then each band limit's kernel time over its floor time.
