@@ -1,7 +1,7 @@
 //! Whether another thread shared the core while a benchmark ran: `cargo bench --bench
 //! contention` (about 20 s).
 //!
-//! Times, in rotation, two [`contention_probe`]s (the faster counts), then one-direction
+//! Times, in rotation, a [`contention_probe`], then one-direction
 //! evaluation in `f32` at `L = 2, 4, 8, 16` (the band limits of the evaluation goals), each next
 //! to the floor at the same `N`, in windows of 5 000 calls, for 20 s. It then groups the windows
 //! by how slow their probe was against the run's 1st-percentile probe and prints, per group, the
@@ -24,7 +24,9 @@ mod common;
 use std::hint::black_box;
 use std::time::Instant;
 
-use common::{basis_call_dir, contention_probe, directions, floor, floor_args};
+use common::{
+    basis_call_dir, contention_probe, directions, floor, floor_args, median, probe_reference,
+};
 use shkernel::Direction;
 
 /// Calls per timed window.
@@ -68,11 +70,6 @@ fn ratio<const N: usize>(dirs: &[Direction<f32>]) -> f64 {
     k / floor_time(&mut out)
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn main() {
     let bench = std::env::args().any(|a| a == "--bench");
     let seconds = if bench { 20.0 } else { 0.2 };
@@ -81,7 +78,7 @@ fn main() {
     let start = Instant::now();
     while start.elapsed().as_secs_f64() < seconds {
         windows.push(Window {
-            probe: contention_probe().min(contention_probe()),
+            probe: contention_probe(),
             ratio: [
                 ratio::<9>(&dirs),
                 ratio::<25>(&dirs),
@@ -90,9 +87,8 @@ fn main() {
             ],
         });
     }
-    let mut probes: Vec<f64> = windows.iter().map(|w| w.probe).collect();
-    probes.sort_by(f64::total_cmp);
-    let reference = probes[probes.len() / 100];
+    let probes: Vec<f64> = windows.iter().map(|w| w.probe).collect();
+    let reference = probe_reference(&probes);
 
     println!(
         "{} windows in {seconds:.0} s (f32, one direction, × floor within each window)\n",

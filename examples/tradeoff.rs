@@ -29,7 +29,8 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use common::{
-    basis_call_dir, contention_probe, directions, eval_call_dir, floor, floor_args, raw_call_arr,
+    basis_call_dir, contention_probe, directions, eval_call_dir, floor, floor_args, median,
+    probe_reference, raw_call_arr,
 };
 use reference::{read_reference, Record};
 use shkernel::project::{texel_direction, Face};
@@ -71,8 +72,7 @@ struct Summary {
 }
 
 /// A pair counts as quiet when both of its probes took at most this multiple of the run's
-/// reference probe time, the 1st percentile of all probes (not the minimum, which a single
-/// outlier would set). Measured here (Zen 5, a shared host; see the README): the probe's times
+/// reference probe time ([`probe_reference`] of all its probes). Measured here (Zen 5, a shared host; see the README): the probe's times
 /// fall into a quiet cluster within about 1.2× of the reference and contended ones at
 /// 1.4–1.8×, so the threshold sits between them.
 const QUIET: f64 = 1.3;
@@ -134,11 +134,7 @@ impl Timing {
         let n = quiet.len();
         let fallback = n < MIN_QUIET;
         let used = if fallback { all.clone() } else { quiet };
-        let median = |f: &dyn Fn(&Pair) -> f64| {
-            let mut v: Vec<f64> = used.iter().map(f).collect();
-            v.sort_by(f64::total_cmp);
-            v[v.len() / 2]
-        };
+        let median = |f: &dyn Fn(&Pair) -> f64| median(used.iter().map(f).collect());
         Summary {
             ns: median(&|p| p.ns),
             floor_ns: median(&|p| p.floor_ns),
@@ -192,14 +188,11 @@ impl Ctx {
             }
             s.elapsed().as_secs_f64() * 1e9 / n as f64
         }
-        // The faster of two back-to-back probes, so that a timer interrupt landing in one
-        // does not mark a quiet pair as shared.
-        let probe = || contention_probe().min(contention_probe());
         let mut timing = Timing(Vec::with_capacity(pairs));
-        let mut before = probe();
+        let mut before = contention_probe();
         for _ in 0..pairs {
             let (ns, floor_ns) = (run(&mut f, nf), run(&mut fl, nl));
-            let after = probe();
+            let after = contention_probe();
             timing.0.push(Pair {
                 ns,
                 floor_ns,
@@ -793,15 +786,14 @@ fn main() {
         for_each_l!(rotation_l);
     }
 
-    let mut probes: Vec<f64> = ctx
+    let probes: Vec<f64> = ctx
         .rows
         .iter()
         .flat_map(|r| &r.passes)
         .flat_map(|t| &t.0)
         .map(|p| p.probe)
         .collect();
-    probes.sort_by(f64::total_cmp);
-    let reference = probes[probes.len() / 100];
+    let reference = probe_reference(&probes);
     let report: Vec<Report> = ctx
         .rows
         .iter()

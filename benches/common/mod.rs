@@ -46,8 +46,30 @@ const PROBE_ROUNDS: usize = 1000;
 /// throughput-bound in the same resources, so it slows too; a batch timed between two fast
 /// probes most likely had the core to itself (mild contention can slip through). It touches no
 /// memory, which the neighbour also shares.
-#[inline(never)]
+///
+/// Returns the faster of two back-to-back runs, so that a timer interrupt landing in one does
+/// not make a quiet moment look shared.
 pub fn contention_probe() -> f64 {
+    probe_once().min(probe_once())
+}
+
+/// The reference probe time of a run: the 1st percentile of its probes (not the minimum, which
+/// a single outlier would set). A probe is compared with this to judge contention.
+pub fn probe_reference(probes: &[f64]) -> f64 {
+    let mut p = probes.to_vec();
+    p.sort_by(f64::total_cmp);
+    p[p.len() / 100]
+}
+
+/// The median of `v` (the upper one for an even length).
+pub fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// One timed run of [`contention_probe`]'s work.
+#[inline(never)]
+fn probe_once() -> f64 {
     let (mut m, mut a) = (black_box([1.0f32; 16]), black_box([1.0f32; 16]));
     let mut g = black_box([1u64, 2, 3, 4]);
     // `c^1000` and `1000·d` stay far from subnormals and from rounding to a fixed point.

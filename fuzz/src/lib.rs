@@ -111,10 +111,15 @@ fn eval_bound<T: Real, const N: usize>(f: &Sh<T, N>) -> f64 {
     bound + 2.0 * N as f64 * subnormal::<T>()
 }
 
+/// The coefficient vector of the sanitised `a`, zero-padded or cut to `N`.
+fn coeffs<T: Real, const N: usize>(a: &[T], max: T) -> Sh<T, N> {
+    let mut it = sanitize(a, max);
+    Sh::from_array(core::array::from_fn(|_| it.next().unwrap_or(T::ZERO)))
+}
+
 /// `f(d)` finite and within [`eval_bound`].
 pub fn check_eval<T: Real, const N: usize>(a: &[T], max: T, d: Direction<T>) {
-    let mut it = sanitize(a, max).chain(core::iter::repeat(T::ZERO));
-    let f = Sh::<T, N>::from_array(core::array::from_fn(|_| it.next().unwrap_or(T::ZERO)));
+    let f = coeffs::<T, N>(a, max);
     let v = f.eval(d).to_f64();
     let bound = eval_bound(&f);
     assert!(
@@ -150,8 +155,7 @@ pub fn check_batch<T: Real, const N: usize>(a: &[T], max: T, d: &[Direction<T>])
             }
         }
     }
-    let mut it = sanitize(a, max).chain(core::iter::repeat(T::ZERO));
-    let f = Sh::<T, N>::from_array(core::array::from_fn(|_| it.next().unwrap_or(T::ZERO)));
+    let f = coeffs::<T, N>(a, max);
     let mut vals = vec![T::ZERO; k];
     shkernel::batch::eval_batch(&f, &x, &y, &z, &mut vals).expect("lengths agree");
     let bound = eval_bound(&f);
