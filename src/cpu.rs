@@ -1,23 +1,29 @@
-//! Run-time selection of AVX code on x86-64, without `std`.
+//! Run-time selection of AVX and AVX2 code on x86-64, without `std`.
 //!
 //! The default x86-64 target guarantees SSE2 only, so a default `cargo build --release` compiles
-//! every loop for 128-bit registers. The kernels whose time is spent in arithmetic across many
-//! directions (the batches of `batch.rs`) take 0.5–0.7× the time when the same source is
-//! compiled for AVX (256-bit registers, three-operand encoding), so they are compiled a second
-//! time for AVX and picked here, once per call, from what the processor and the operating system
-//! support. (One direction at `L = 4` gained nothing: the check and the extra call cost about what
-//! the encoding saves.)
+//! every loop for 128-bit registers. Two kinds of kernel pay for a wider copy picked at run time:
 //!
-//! Only AVX (not FMA or AVX2) is enabled: the compiler never fuses a multiply and an add
-//! without being told to, so the AVX copy performs the same IEEE operations in the same order
-//! as the SSE2 copy, lane by lane, and returns bit-identical results (tested in `batch.rs`).
+//! * The kernels whose time is spent in arithmetic across many directions (the batches of
+//!   `batch.rs`) take 0.5–0.7× the time when the same source is compiled for AVX (256-bit
+//!   registers, three-operand encoding), so they are compiled a second time for AVX and
+//!   [`dispatch`] picks one per call.
+//! * One direction at `9 ≤ L ≤ 24` in `f32`: the banded recurrence hand-written for AVX2
+//!   registers (`recurrence/avx2.rs`, 8 columns a register; AVX2 for its lane permute), about
+//!   half the generic code's time; `recurrence.rs` asks [`x86::avx2`] itself, to keep the
+//!   direction's components in registers. (One direction at `L ≤ 8` gained nothing, from either:
+//!   at `L = 4` the check and the extra call cost about what the encoding saves, and at
+//!   `L = 5 … 8` the unrolled 4-column code is no slower than the 8-column one.)
 //!
-//! Detection reads CPUID leaf 1 (`AVX`, `OSXSAVE`) and XCR0 (the OS saves the SSE and AVX
-//! register state across context switches, bits 1 and 2), the test `std`'s
-//! `is_x86_feature_detected!("avx")` also makes; the result is cached in an atomic. A build for a
-//! target that has AVX statically (`-C target-cpu=native` on such a machine, or
-//! `-C target-feature=+avx`) skips the test. Other architectures, and SGX enclaves (where CPUID
-//! may not run), always take the plain copy.
+//! No copy enables FMA: the compiler never fuses a multiply and an add without being told to,
+//! so every copy performs the same IEEE operations in the same order as the SSE2 code, lane by
+//! lane, and returns bit-identical results (tested in `batch.rs` and `recurrence/avx2.rs`).
+//!
+//! Detection reads CPUID leaf 1 (`AVX`, `OSXSAVE`), XCR0 (the OS saves the SSE and AVX register
+//! state across context switches, bits 1 and 2) and, for AVX2, leaf 7 — the tests `std`'s
+//! `is_x86_feature_detected!` also makes; the result is cached in an atomic. A build for a
+//! target that has the feature statically (`-C target-cpu=native` on such a machine, or
+//! `-C target-feature=+avx2`) skips the test. Other architectures, and SGX enclaves (where CPUID
+//! may not run), always take the plain code.
 
 /// Code that runs unchanged on every target and is compiled a second time with AVX enabled.
 ///
@@ -54,43 +60,71 @@ pub(crate) mod x86 {
         k.run()
     }
 
-    /// The cached answer of [`detect`]: 0 not yet asked, 1 no, 2 yes.
-    static AVX: AtomicU8 = AtomicU8::new(0);
+    /// The cached answer of [`detect`]: 0 not yet asked, else [`KNOWN`] with the flags below.
+    static FEATURES: AtomicU8 = AtomicU8::new(0);
+    const KNOWN: u8 = 1;
+    const AVX: u8 = 2;
+    const AVX2: u8 = 4;
+
+    #[inline]
+    fn features() -> u8 {
+        match FEATURES.load(Ordering::Relaxed) {
+            0 => {
+                let f = detect();
+                // Threads that race here compute the same answer; relaxed order suffices.
+                FEATURES.store(f, Ordering::Relaxed);
+                f
+            }
+            f => f,
+        }
+    }
 
     /// Whether this processor has AVX and the operating system has enabled it (cached).
     #[inline]
     pub(crate) fn avx() -> bool {
-        match AVX.load(Ordering::Relaxed) {
-            0 => {
-                let yes = detect();
-                // Threads that race here compute the same answer; relaxed order suffices.
-                AVX.store(if yes { 2 } else { 1 }, Ordering::Relaxed);
-                yes
-            }
-            s => s == 2,
-        }
+        features() & AVX != 0
     }
 
-    /// CPUID leaf 1 `ECX` bits 27 (`OSXSAVE`) and 28 (`AVX`), then XCR0 bits 1 and 2.
+    /// Whether this processor has AVX2 and the operating system has enabled AVX (cached).
+    #[inline]
+    pub(crate) fn avx2() -> bool {
+        features() & AVX2 != 0
+    }
+
+    /// CPUID leaf 1 `ECX` bits 27 (`OSXSAVE`) and 28 (`AVX`), then XCR0 bits 1 and 2; for
+    /// AVX2, leaf 7 (sub-leaf 0) `EBX` bit 5, where the processor has leaf 7.
     #[cold]
-    fn detect() -> bool {
-        use core::arch::x86_64::__cpuid;
+    fn detect() -> u8 {
+        use core::arch::x86_64::{__cpuid, __cpuid_count};
         const OSXSAVE: u32 = 1 << 27;
-        const AVX: u32 = 1 << 28;
+        const AVX_BIT: u32 = 1 << 28;
+        const AVX2_BIT: u32 = 1 << 5;
         const SSE_AVX_STATE: u64 = 0b110;
         // SAFETY: every x86-64 processor has CPUID (SGX enclaves, which may not execute it, are
-        // excluded by the `cfg`). The intrinsic is safe from Rust 1.94 on; the block is for the
-        // declared minimum version.
+        // excluded by the `cfg`); leaf 7 is asked only where leaf 0 reports it. The intrinsic
+        // is safe from Rust 1.94 on; the block is for the declared minimum version.
         #[allow(unsafe_code, unused_unsafe)]
-        let ecx = unsafe { __cpuid(1) }.ecx;
-        if ecx & (OSXSAVE | AVX) != OSXSAVE | AVX {
-            return false;
+        let (ecx, ebx7) = unsafe {
+            let max_leaf = __cpuid(0).eax;
+            let ebx7 = if max_leaf >= 7 {
+                __cpuid_count(7, 0).ebx
+            } else {
+                0
+            };
+            (__cpuid(1).ecx, ebx7)
+        };
+        if ecx & (OSXSAVE | AVX_BIT) != OSXSAVE | AVX_BIT {
+            return KNOWN;
         }
         // SAFETY: XGETBV (read XCR0, which register states the OS saves) exists when the OS has
         // enabled XSAVE, which `OSXSAVE` (just checked) reports.
         #[allow(unsafe_code)]
         let xcr0 = unsafe { core::arch::x86_64::_xgetbv(0) };
-        xcr0 & SSE_AVX_STATE == SSE_AVX_STATE
+        if xcr0 & SSE_AVX_STATE != SSE_AVX_STATE {
+            return KNOWN;
+        }
+        let avx2 = ebx7 & AVX2_BIT != 0;
+        KNOWN | AVX | if avx2 { AVX2 } else { 0 }
     }
 
     #[cfg(test)]
@@ -101,8 +135,10 @@ pub(crate) mod x86 {
         #[test]
         fn detection_agrees_with_std() {
             assert_eq!(super::avx(), std::is_x86_feature_detected!("avx"));
+            assert_eq!(super::avx2(), std::is_x86_feature_detected!("avx2"));
             // Second call: the cached answer.
             assert_eq!(super::avx(), std::is_x86_feature_detected!("avx"));
+            assert_eq!(super::avx2(), std::is_x86_feature_detected!("avx2"));
         }
     }
 }

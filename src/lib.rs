@@ -82,7 +82,8 @@
 //! Band limits up to 8 run generated straight-line code (`src/generated/eval.rs`, produced by
 //! `codegen/`; in `f32` at `L = 4` on x86-64 an SSE kernel and at `5 ≤ L ≤ 8` on SIMD targets
 //! the banded recurrence compute the same homogeneous polynomials), higher ones a loop over a
-//! table computed at compile time for that `L` only.
+//! table computed at compile time for that `L` only (in `f32` on x86-64 with AVX2, up to
+//! `L = 24`, hand-written for 8-column registers and picked at run time; the same bits).
 //!
 //! ## Precision and math backends
 //!

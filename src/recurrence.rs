@@ -17,6 +17,13 @@
 
 use core::array::from_fn as lanes;
 
+#[cfg(all(
+    target_arch = "x86_64",
+    target_feature = "sse2",
+    not(target_env = "sgx")
+))]
+mod avx2;
+
 use crate::sh::index;
 use crate::Real;
 
@@ -143,7 +150,7 @@ impl<const N: usize> Banded<N> {
     /// Whether the layout fits in `N` entries (it does for every `L ≥ 4`; [`basis`] falls back
     /// to [`basis_lanes`] below).
     pub(crate) const FITS: bool = banded_len(N.isqrt() - 1) <= N;
-    const ABD: [[f64; 3]; N] = banded::<N>();
+    const ABD: [[f64; 3]; N] = build_banded::<N>();
     pub(crate) const A_F64: [f64; N] = column3::<N>(&Self::ABD, 0);
     pub(crate) const B_F64: [f64; N] = column3::<N>(&Self::ABD, 1);
     pub(crate) const D_F64: [f64; N] = column3::<N>(&Self::ABD, 2);
@@ -162,7 +169,7 @@ const fn banded_len(lmax: usize) -> usize {
     n
 }
 
-const fn banded<const N: usize>() -> [[f64; 3]; N] {
+const fn build_banded<const N: usize>() -> [[f64; 3]; N] {
     let mut o = [[0.0; 3]; N];
     let lmax = N.isqrt() - 1;
     if banded_len(lmax) > N {
@@ -264,13 +271,18 @@ const fn column3<const N: usize>(t: &[[f64; 3]; N], c: usize) -> [f64; N] {
 /// examples/nopanic proves at link time that none is left). Every index is in range, so the
 /// `None` arms are never taken.
 ///
+/// On x86-64 with AVX2, in `f32` for `L ≤ 24`, the bands run in the 8-column copy of
+/// `avx2.rs` instead (see [`banded`]): the same bits, and on the Zen 5 host of the README
+/// 0.45–0.61× the time of this code at `L = 9 … 24`, 2.1–2.5× the floor at `L = 12` and `16`
+/// (criterion, fastest and median of six runs).
+///
 /// Never inlined, for the reason given at [`basis_homogeneous`].
 #[inline(never)]
 pub(crate) fn basis<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
     macro_rules! by_chunks {
-        ($($c:literal)*) => {
+        ($($c:literal $c8:literal),*) => {
             match const { N.isqrt().div_ceil(4) } {
-                $( $c if Banded::<N>::FITS => basis_banded::<T, N, $c, false>(x, y, z, out), )*
+                $( $c if Banded::<N>::FITS => banded::<T, N, $c, $c8>(x, y, z, out), )*
                 _ => basis_lanes::<T, N, 1>([x], [y], [z], |i, [v]| {
                     if let Some(o) = out.get_mut(i) {
                         *o = v;
@@ -279,7 +291,8 @@ pub(crate) fn basis<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N])
             }
         };
     }
-    by_chunks!(2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17);
+    by_chunks!(2 1, 3 2, 4 2, 5 3, 6 3, 7 4, 8 4, 9 5, 10 5, 11 6, 12 6, 13 7, 14 7, 15 8, 16 8,
+               17 9);
 }
 
 /// [`basis`] with the `Q̄_{l−2}` term carried on `w = z² + (x² + y²)`, for `5 ≤ L ≤ 8`:
@@ -305,6 +318,42 @@ pub(crate) fn basis_homogeneous<T: Real, const N: usize>(x: T, y: T, z: T, out: 
     if let Some(o) = out.first_chunk_mut::<4>() {
         crate::generated::eval::basis_l1(x, y, z, o);
     }
+}
+
+/// [`basis_banded`] (without `HOM`) with `C4 = ⌈(L+1)/4⌉` chunks of 4, or for `f32` with
+/// `L ≤ 24` on x86-64 with AVX2 (checked at run time, see `cpu.rs`) the copy of `avx2.rs` with
+/// `C8 = ⌈(L+1)/8⌉` chunks of 8: the same bits in about half the time (see there).
+///
+/// The check is one relaxed load of a cached flag per call, and the arguments stay scalars in
+/// registers (a `cpu::Kernel` value would pass through memory, and the kernel's first vector
+/// loads of it would wait on store forwarding).
+#[inline(always)]
+fn banded<T: Real, const N: usize, const C4: usize, const C8: usize>(
+    x: T,
+    y: T,
+    z: T,
+    out: &mut [T; N],
+) {
+    #[cfg(all(
+        target_arch = "x86_64",
+        target_feature = "sse2",
+        not(target_env = "sgx")
+    ))]
+    if N <= const { (avx2::MAX_L + 1) * (avx2::MAX_L + 1) }
+        && (cfg!(target_feature = "avx2") || crate::cpu::x86::avx2())
+    {
+        if let Some(o) = T::as_f32s_mut(out).and_then(|o| <&mut [f32; N]>::try_from(o).ok()) {
+            let f = |v: T| v.to_f64() as f32;
+            // SAFETY: `avx2::basis` needs AVX2, which the target has or `avx2()` has just
+            // found on this processor, with the operating system saving its registers.
+            #[allow(unsafe_code)]
+            unsafe {
+                avx2::basis::<N, C8>(f(x), f(y), f(z), o);
+            }
+            return;
+        }
+    }
+    basis_banded::<T, N, C4, false>(x, y, z, out)
 }
 
 /// The two previous rows of [`basis_banded`] (slot `l mod 2` holds row `l`) and the chunks of
