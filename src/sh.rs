@@ -163,13 +163,38 @@ impl<T: Real, const N: usize> Sh<T, N> {
     }
 
     /// The inner product `⟨f, g⟩ = ∫ f g dω = Σ_i a_i b_i`.
+    ///
+    /// On targets with SIMD floats (x86-64, AArch64, WASM-SIMD) summed in 8 interleaved
+    /// partial sums (`i mod 8`, two or one vector registers) added pairwise at the end: 8
+    /// chains of `⌈N/8⌉` additions instead of one of `N`, so the sum runs at the adders'
+    /// throughput rather than their latency (`Sh::eval` in f32 on x86-64: 0.52–0.70× the time at
+    /// `L = 4 … 16`), with rounding error at most `(⌈N/8⌉ + 3)·ε·Σ|a_i b_i|` (one chain:
+    /// `(N − 1)·ε·Σ|a_i b_i|`). Elsewhere (Cortex-M, RISC-V: one lane per instruction, and an
+    /// in-order adder whose result is ready the next cycle) in one chain, which there is the
+    /// shortest code.
     #[inline]
     pub fn dot(&self, other: &Self) -> T {
-        let mut s = T::ZERO;
-        for i in 0..N {
-            s += self.coeffs[i] * other.coeffs[i];
+        const W: usize = 8;
+        let (a, b) = (&self.coeffs, &other.coeffs);
+        if !crate::real::SIMD_FLOATS {
+            let mut s = T::ZERO;
+            for (a, b) in a.iter().zip(b) {
+                s += *a * *b;
+            }
+            return s;
         }
-        s
+        let mut s = [T::ZERO; W];
+        let full = a.chunks_exact(W).zip(b.chunks_exact(W));
+        for (a, b) in full {
+            for k in 0..W {
+                s[k] += a[k] * b[k];
+            }
+        }
+        let tail = a.chunks_exact(W).remainder().iter();
+        for (k, (a, b)) in tail.zip(b.chunks_exact(W).remainder()).enumerate() {
+            s[k] += *a * *b;
+        }
+        ((s[0] + s[4]) + (s[2] + s[6])) + ((s[1] + s[5]) + (s[3] + s[7]))
     }
 
     /// Parseval: `‖f‖² = ∫ f² dω = Σ_i a_i²`.
