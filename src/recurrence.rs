@@ -273,8 +273,8 @@ const fn column3<const N: usize>(t: &[[f64; 3]; N], c: usize) -> [f64; N] {
 ///
 /// On x86-64 with AVX2, in `f32` for `L ≤ 24`, the bands run in the 8-column copy of
 /// `avx2.rs` instead (see [`banded`]): the same bits, and on the Zen 5 host of the README
-/// 0.45–0.61× the time of this code at `L = 9 … 24`, 2.1–2.5× the floor at `L = 12` and `16`
-/// (criterion, fastest and median of six runs).
+/// 0.47–0.63× the time of this code at `L = 9 … 24`, 2.5–2.7× the floor at `L = 12` and `16`
+/// (criterion, fastest and median of twelve runs).
 ///
 /// Never inlined, for the reason given at [`basis_homogeneous`].
 #[inline(never)]

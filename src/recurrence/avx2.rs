@@ -1,14 +1,15 @@
 //! [`basis_banded`](super::basis_banded) for `f32` in AVX2 registers, for `9 ≤ L ≤ 24`:
 //! chunks of 8 columns instead of 4, the same operations lane by lane, so the same bits.
 //!
-//! Why: the banded recurrence spends six multiplies per chunk of a band (`A·z`, `·Q̄_{l−1}`,
-//! `B·w`, `·Q̄_{l−2}`, `·C_m`, `·S_m`), and 8-column chunks nearly halve the chunks (`L = 16`:
-//! 27 chunk-bands of 8 against 45 of 4). Measured against the generic code (one direction,
-//! alternating windows in one process, medians): 0.45–0.49× its time at `L = 9`, `12`, `17`,
-//! `23`, 0.52–0.61× at `L = 16`, `20`, `24`. Not used elsewhere, because it does not pay
-//! there: at `L = 5 … 8` it took 1.03–1.14× the time of the generic code, whose every band is
-//! already unrolled and whose chain of bands, not its multiplies, sets the pace; from
-//! `L = 28` its rows no longer fit in the 16 registers and it took twice the time.
+//! Why: the banded recurrence spends five multiplies per chunk of a band (`A·z`, `·Q̄_{l−1}`,
+//! `B·Q̄_{l−2}`, `·C_m`, `·S_m`), and 8-column chunks nearly halve the chunks (`L = 16`: 27
+//! chunk-bands of 8 against 45 of 4). Measured against the generic code (one direction,
+//! alternating windows in one process, medians): 0.47–0.58× its time at `L = 9`, `12`, `16`,
+//! `17`, `23`, 0.60–0.63× at `L = 20` and `24`. Not used elsewhere, because it does not pay
+//! there: at `L = 5 … 8` it took 1.03–1.14× the time of the generic code (whose bands are
+//! unrolled there too; with `HOM`, and also with a two-band step that halves the chain from
+//! band to band, so the multiplies do not set the pace there), and from `L = 28` its rows no
+//! longer fit in the 16 registers and it took twice the time.
 //!
 //! Why hand-written: the generic code compiled for AVX with `[f32; 8]` chunks came out slower
 //! at `L = 6 … 12` (LLVM's SLP vectoriser left bands in scalar code, or built each
