@@ -339,10 +339,10 @@ fn banded<T: Real, const N: usize, const C4: usize, const C8: usize>(
         target_feature = "sse2",
         not(target_env = "sgx")
     ))]
-    if N <= const { (avx2::MAX_L + 1) * (avx2::MAX_L + 1) }
-        && (cfg!(target_feature = "avx2") || crate::cpu::x86::avx2())
-    {
-        if let Some(o) = T::as_f32s_mut(out).and_then(|o| <&mut [f32; N]>::try_from(o).ok()) {
+    if let Some(o) = T::as_f32s_mut(out).and_then(|o| <&mut [f32; N]>::try_from(o).ok()) {
+        if N <= const { (avx2::MAX_L + 1) * (avx2::MAX_L + 1) }
+            && (cfg!(target_feature = "avx2") || crate::cpu::x86::avx2())
+        {
             let f = |v: T| v.to_f64() as f32;
             // SAFETY: `avx2::basis` needs AVX2, which the target has or `avx2()` has just
             // found on this processor, with the operating system saving its registers.

@@ -16,8 +16,10 @@
 //! lane-reversed store from several shuffles). Here a chunk is one register and a
 //! lane-reversed chunk one `vpermps` (AVX2: AVX alone has no permute across the two halves).
 //! Every band is written out with its `l` a literal, so that chunk counts, table offsets and
-//! inner loops fold to constants: as a loop over `l`, LLVM kept the inner loops and their
-//! bounds checks, and the kernel ran 2.4× slower at `L = 8`.
+//! inner loops fold to constants (as a loop over `l`, LLVM kept the inner loops and their
+//! bounds checks, 2.6× slower at `L = 8`), and each band is a macro, not a function (a
+//! `target_feature` function cannot be `inline(always)`, LLVM did not inline it, and the rows
+//! went through memory: 2.4× slower).
 //!
 //! Identical results: every lane computes `(A·z)·Q̄_{l−1} − (B·Q̄_{l−2} − D)` (the generic
 //! code without `HOM`; no `D` term below the diagonal's chunk) and the products `Q̄·C_m`,
