@@ -11,7 +11,7 @@
 //! with other tenants the table splits into two regimes: a quiet one, where the ratios are the
 //! kernels' own, and a contended one (probe 1.4× slower or more), where the throughput-bound
 //! kernels (`L = 2, 4`) slow while the latency-bound floor does not, and their ratios nearly
-//! double (see [`contention_probe`]); latency-bound kernels (`L = 8`) hardly move. The regimes
+//! double (see [`contention_probe`]); the `L = 8` kernel's hardly moves. The regimes
 //! last seconds to minutes, so a criterion run of a few seconds usually falls wholly into one of
 //! them: that is why the README quotes the fastest of several runs next to their median.
 //!
@@ -41,7 +41,7 @@ const LS: [usize; 4] = [2, 4, 8, 16];
 /// One window: the probe, then each band limit's kernel time over its floor time.
 struct Window {
     probe: f64,
-    ratio: [f64; 4],
+    ratio: [f64; LS.len()],
 }
 
 /// Time per call of `CALLS` one-direction evaluations at `N = (L+1)²`, cycling through `dirs`.

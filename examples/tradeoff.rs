@@ -134,11 +134,11 @@ impl Timing {
         let n = quiet.len();
         let fallback = n < MIN_QUIET;
         let used = if fallback { all.clone() } else { quiet };
-        let median = |f: &dyn Fn(&Pair) -> f64| median(used.iter().map(f).collect());
+        let of = |f: &dyn Fn(&Pair) -> f64| median(used.iter().map(f).collect());
         Summary {
-            ns: median(&|p| p.ns),
-            floor_ns: median(&|p| p.floor_ns),
-            ratio: median(&|p| p.ns / p.floor_ns),
+            ns: of(&|p| p.ns),
+            floor_ns: of(&|p| p.floor_ns),
+            ratio: of(&|p| p.ns / p.floor_ns),
             quiet: n,
             pairs: all.len(),
             fallback,
@@ -780,7 +780,8 @@ fn main() {
             }
         };
     }
-    for _ in 0..if quick { 1 } else { PASSES } {
+    let passes = if quick { 1 } else { PASSES };
+    for _ in 0..passes {
         for_each_l!(eval_l);
         for_each_l!(project_l);
         for_each_l!(rotation_l);
@@ -805,7 +806,6 @@ fn main() {
     let (quiet, pairs) = report
         .iter()
         .fold((0, 0), |(q, n), r| (q + r.t.quiet, n + r.t.pairs));
-    let passes = if quick { 1 } else { PASSES };
     let mut md = table(&report);
     let _ = writeln!(
         md,

@@ -370,15 +370,22 @@ fn put<T: Copy, const K: usize>(out: &mut [T], at: usize, v: [T; K]) {
     }
 }
 
-/// Lanes `..= hi` of `v` into `out[at ..]` (one partial store).
+/// Lanes `..= hi` of `v` into `out[at ..]` (one partial store; `W ≤ 8`).
 #[inline(always)]
-fn store_head<T: Copy>(out: &mut [T], at: usize, v: [T; 4], hi: usize) {
-    match hi {
-        0 => put(out, at, [v[0]]),
-        1 => put(out, at, [v[0], v[1]]),
-        2 => put(out, at, [v[0], v[1], v[2]]),
-        _ => put(out, at, v),
+fn store_head<T: Copy, const W: usize>(out: &mut [T], at: usize, v: [T; W], hi: usize) {
+    macro_rules! head {
+        ($($k:literal)*) => {
+            match hi + 1 {
+                $( $k if $k < W => {
+                    if let Some(h) = v.first_chunk::<$k>() {
+                        put(out, at, *h);
+                    }
+                } )*
+                _ => put(out, at, v),
+            }
+        };
     }
+    head!(1 2 3 4 5 6 7);
 }
 
 impl<T: Real, const C: usize> Rows<T, C> {
@@ -543,7 +550,7 @@ pub(crate) fn basis_banded<T: Real, const N: usize, const C: usize, const HOM: b
             return;
         };
         if let Some(pos) = out.get_mut(lmax * lmax + lmax..) {
-            store_head(pos, 4 * last, lanes(|k| q[k] * c[k]), hi);
+            store_head::<T, 4>(pos, 4 * last, lanes(|k| q[k] * c[k]), hi);
         }
     }
 }

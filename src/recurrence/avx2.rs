@@ -37,7 +37,7 @@ use core::arch::x86_64::{
     _mm256_setzero_ps, _mm256_sub_ps, _mm_add_ps, _mm_mul_ps, _mm_set1_ps, _mm_setr_ps, _mm_sub_ps,
 };
 
-use super::{put, Banded};
+use super::{put, store_head, Banded};
 use crate::sse::lanes;
 
 /// `v` as 8 values (written to consecutive memory, the lanes merge into one store).
@@ -184,8 +184,13 @@ pub(super) fn basis<const N: usize, const C: usize>(x: f32, y: f32, z: f32, out:
             if let Some(q2) = cur.get_mut(last) {
                 *q2 = q;
             }
-            for (j, (q, c)) in cur.iter().zip(&cc).take(last).enumerate() {
-                store(out, l * l + l + 8 * j, _mm256_mul_ps(*q, *c));
+            // Indexed, not `iter().zip().take(last)`: as an iterator chain LLVM left this loop
+            // rolled, reading the rows back through the stack, from `L = 16` on (2× slower at
+            // `L = 24`).
+            for j in 0..last {
+                if let (Some(&q), Some(&c)) = (cur.get(j), cc.get(j)) {
+                    store(out, l * l + l + 8 * j, _mm256_mul_ps(q, c));
+                }
             }
             // The last `+m` run whole (spilling into the next band, which overwrites it); the
             // last band's has no room and is stored in part below.
@@ -222,27 +227,15 @@ pub(super) fn basis<const N: usize, const C: usize>(x: f32, y: f32, z: f32, out:
     }
     bands!(0 0, 1 1, 2 2, 3 3, 4 4, 5 5, 6 6, 7 7, 8 0, 9 1, 10 2, 11 3, 12 4, 13 5, 14 6, 15 7,
            16 0, 17 1, 18 2, 19 3, 20 4, 21 5, 22 6, 23 7, 24 0);
+    // The last band's updates of the offset and of `(C_m, S_m)` are not read.
     let _ = (off, cv, sv);
     // The `+m` tail of the last band: `lmax mod 8 + 1` lanes.
     let (last, hi) = (lmax / 8, lmax % 8);
     let (Some(q), Some(c)) = (rows.get(lmax % 2).and_then(|q| q.get(last)), cc.get(last)) else {
         return;
     };
-    let v = lanes8(_mm256_mul_ps(*q, *c));
     let at = lmax * lmax + lmax + 8 * last;
-    macro_rules! head {
-        ($($k:literal)*) => {
-            match hi + 1 {
-                $( $k => {
-                    if let Some(h) = v.first_chunk::<$k>() {
-                        put(out, at, *h);
-                    }
-                } )*
-                _ => put(out, at, v),
-            }
-        };
-    }
-    head!(1 2 3 4 5 6 7);
+    store_head(out, at, lanes8(_mm256_mul_ps(*q, *c)), hi);
 }
 
 #[cfg(test)]
