@@ -273,8 +273,9 @@ const fn column3<const N: usize>(t: &[[f64; 3]; N], c: usize) -> [f64; N] {
 ///
 /// On x86-64 with AVX2, in `f32` for `L ≤ 24`, the bands run in the 8-column copy of
 /// `avx2.rs` instead (see [`banded`]): the same bits, and on the Zen 5 host of the README
-/// 0.47–0.63× the time of this code at `L = 9 … 24`, 2.5–2.7× the floor at `L = 12` and `16`
-/// (criterion, fastest and median of twelve runs).
+/// 0.25–0.56× the time of this code at `L = 9 … 24` (alternating windows in one process), and
+/// by criterion (fastest and median of six runs, 8df6f8f) 2.59 and 2.59× the floor at `L = 12`,
+/// 1.88 and 1.89× at `16`, 1.41 and 1.49× at `24`.
 ///
 /// Never inlined, for the reason given at [`basis_homogeneous`].
 #[inline(never)]

@@ -4,8 +4,8 @@
 //! Why: the banded recurrence spends five multiplies per chunk of a band (`A·z`, `·Q̄_{l−1}`,
 //! `B·Q̄_{l−2}`, `·C_m`, `·S_m`), and 8-column chunks nearly halve the chunks (`L = 16`: 27
 //! chunk-bands of 8 against 45 of 4). Measured against the generic code (one direction,
-//! alternating windows in one process, medians): 0.47–0.58× its time at `L = 9`, `12`, `16`,
-//! `17`, `23`, 0.60–0.63× at `L = 20` and `24`. Not used elsewhere, because it does not pay
+//! 15 alternating windows in one process, median per `L`, two sweeps on a busy host):
+//! 0.25–0.56× its time at every `L` from 9 to 24. Not used elsewhere, because it does not pay
 //! there: at `L = 5 … 8` it took 1.03–1.14× the time of the generic code (whose bands are
 //! unrolled there too; with `HOM`, and also with a two-band step that halves the chain from
 //! band to band, so the multiplies do not set the pace there), and from `L = 28` its rows no
