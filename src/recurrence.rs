@@ -22,6 +22,12 @@ use core::array::from_fn as lanes;
     target_feature = "sse2",
     not(target_env = "sgx")
 ))]
+mod avx;
+#[cfg(all(
+    target_arch = "x86_64",
+    target_feature = "sse2",
+    not(target_env = "sgx")
+))]
 mod avx2;
 
 use crate::sh::index;
@@ -306,11 +312,37 @@ pub(crate) fn basis<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N])
 /// infinity of any component into them (`0·NaN`), and `Y_00` is a constant and each `Y_1m`
 /// depends on one component only. Other `N` run [`basis`].
 ///
-/// Never inlined, so that [`basis_into`](crate::basis_into) stays small enough to be inlined
-/// and passes the components in registers (not inlined, it takes the `Direction` through
-/// memory, and the kernel's vector reloads of it stall on store forwarding).
-#[inline(never)]
+/// In `f32` on x86-64 processors with AVX (checked at run time, see `cpu.rs`) the copy of
+/// `avx.rs` runs instead: the same bits wherever `x² + y² + z²` is finite, in about 0.85× the
+/// time (see there). The check is one relaxed load of a cached flag.
+#[inline(always)]
 pub(crate) fn basis_homogeneous<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
+    #[cfg(all(
+        target_arch = "x86_64",
+        target_feature = "sse2",
+        not(target_env = "sgx")
+    ))]
+    if let Some(o) = T::as_f32s_mut(out).and_then(|o| <&mut [f32; N]>::try_from(o).ok()) {
+        if (36..=81).contains(&N) && (cfg!(target_feature = "avx") || crate::cpu::x86::avx()) {
+            let f = |v: T| v.to_f64() as f32;
+            // SAFETY: `avx::basis` needs AVX, which the target has or `avx()` has just found
+            // on this processor, with the operating system saving its registers.
+            #[allow(unsafe_code)]
+            unsafe {
+                avx::basis::<N>(f(x), f(y), f(z), o);
+            }
+            return;
+        }
+    }
+    homogeneous_banded(x, y, z, out);
+}
+
+/// The generic body of [`basis_homogeneous`]. Never inlined, so that
+/// [`basis_into`](crate::basis_into) stays small enough to be inlined and passes the
+/// components in registers (not inlined, it takes the `Direction` through memory, and the
+/// kernel's vector reloads of it stall on store forwarding).
+#[inline(never)]
+fn homogeneous_banded<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
     match const { N.isqrt().div_ceil(4) } {
         2 if Banded::<N>::FITS => basis_banded::<T, N, 2, true>(x, y, z, out),
         3 if Banded::<N>::FITS => basis_banded::<T, N, 3, true>(x, y, z, out),
