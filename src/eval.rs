@@ -14,9 +14,9 @@ use crate::{recurrence, Direction, Real, Sh};
 /// x86-64 at `L = 4` the same polynomials by an SSE kernel that builds the outputs four a
 /// register in their own order (`eval/sse.rs`; 0.66–0.69× the generated code's time), and in
 /// `f32` on targets with 4-lane vectors, from `L = 5`, by the banded recurrence below with its
-/// `Q̄_{l−2}` term carried on `x² + y² + z²` (on x86-64 processors with AVX, a copy written
-/// with intrinsics, picked at run time: the same bits wherever `x² + y² + z²` is finite, in
-/// about 0.85× the time); larger `L` run the recurrence as a loop over a
+/// `Q̄_{l−2}` term carried on `x² + y² + z²` (on x86-64 processors with AVX2, by the 8-column
+/// copy of the recurrence named below, picked at run time: the same bits wherever `x² + y² + z²` is finite, in about
+/// 0.8× the time); larger `L` run the recurrence as a loop over a
 /// table computed at compile time for that `L`, each band one vector step over `m` (in `f32`
 /// on x86-64 processors with AVX2, for `9 ≤ L ≤ 24`, a copy written for 8-column registers,
 /// picked at run time: the same bits in about half the time). Values at the poles are exact
@@ -56,8 +56,8 @@ pub fn basis_into<T: Real, const N: usize>(d: Direction<T>, out: &mut [T; N]) {
     // `recurrence::basis_homogeneous`): 270 against 645 instructions at `L = 8` on x86-64,
     // 2.5× the floor against 5.8×; f32 error 1.5e-6 at `L = 8` against 8.4e-7, within the
     // per-band bound. At `L ≤ 4` it is no faster and misses the 4e-7 bar (5.3e-7 at `L = 4`).
-    // On x86-64 with AVX its copy in `recurrence/avx.rs` runs instead (189 instructions
-    // against 268 at `L = 8`, the same bits in about 0.85× the time).
+    // On x86-64 with AVX2 its 8-column copy in `recurrence/avx2.rs` runs instead (155
+    // instructions against 268 at `L = 8`, the same bits in about 0.8× the time).
     // Without such vectors (the Cortex-M4F) every lane is an instruction and the chunks compute
     // up to 3 unused lanes per band, so the generated code stays there, and for `f64`.
     if crate::real::SIMD_FLOATS && core::mem::size_of::<T>() == 4 && (36..=81).contains(&N) {

@@ -22,12 +22,6 @@ use core::array::from_fn as lanes;
     target_feature = "sse2",
     not(target_env = "sgx")
 ))]
-mod avx;
-#[cfg(all(
-    target_arch = "x86_64",
-    target_feature = "sse2",
-    not(target_env = "sgx")
-))]
 mod avx2;
 
 use crate::sh::index;
@@ -289,7 +283,7 @@ pub(crate) fn basis<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N])
     macro_rules! by_chunks {
         ($($c:literal $c8:literal),*) => {
             match const { N.isqrt().div_ceil(4) } {
-                $( $c if Banded::<N>::FITS => banded::<T, N, $c, $c8>(x, y, z, out), )*
+                $( $c if Banded::<N>::FITS => banded::<T, N, $c, $c8, false>(x, y, z, out), )*
                 _ => basis_lanes::<T, N, 1>([x], [y], [z], |i, [v]| {
                     if let Some(o) = out.get_mut(i) {
                         *o = v;
@@ -312,56 +306,40 @@ pub(crate) fn basis<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N])
 /// infinity of any component into them (`0·NaN`), and `Y_00` is a constant and each `Y_1m`
 /// depends on one component only. Other `N` run [`basis`].
 ///
-/// In `f32` on x86-64 processors with AVX (checked at run time, see `cpu.rs`) the copy of
-/// `avx.rs` runs instead: the same bits wherever `x² + y² + z²` is finite, in about 0.85× the
-/// time (see there). The check is one relaxed load of a cached flag.
+/// In `f32` on x86-64 processors with AVX2 (checked at run time, see `cpu.rs`) the 8-column
+/// copy of `avx2.rs` runs instead (see [`banded`]): the same bits wherever `x² + y² + z²` is
+/// finite, in about 0.8× the time (see there).
 #[inline(always)]
 pub(crate) fn basis_homogeneous<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
-    #[cfg(all(
-        target_arch = "x86_64",
-        target_feature = "sse2",
-        not(target_env = "sgx")
-    ))]
-    if let Some(o) = T::as_f32s_mut(out).and_then(|o| <&mut [f32; N]>::try_from(o).ok()) {
-        if (36..=81).contains(&N) && (cfg!(target_feature = "avx") || crate::cpu::x86::avx()) {
-            let f = |v: T| v.to_f64() as f32;
-            // SAFETY: `avx::basis` needs AVX, which the target has or `avx()` has just found
-            // on this processor, with the operating system saving its registers.
-            #[allow(unsafe_code)]
-            unsafe {
-                avx::basis::<N>(f(x), f(y), f(z), o);
-            }
-            return;
-        }
+    match const { N.isqrt().div_ceil(4) } {
+        2 if Banded::<N>::FITS => banded::<T, N, 2, 1, true>(x, y, z, out),
+        3 if Banded::<N>::FITS => banded::<T, N, 3, 2, true>(x, y, z, out),
+        _ => basis(x, y, z, out),
     }
-    homogeneous_banded(x, y, z, out);
 }
 
-/// The generic body of [`basis_homogeneous`]. Never inlined, so that
-/// [`basis_into`](crate::basis_into) stays small enough to be inlined and passes the
-/// components in registers (not inlined, it takes the `Direction` through memory, and the
-/// kernel's vector reloads of it stall on store forwarding).
+/// The generic code of [`basis_homogeneous`]: [`basis_banded`] with `HOM`, then bands 0 and 1
+/// from `basis_l1`. Never inlined, so that [`basis_into`](crate::basis_into) stays small enough
+/// to be inlined and passes the components in registers (not inlined, it takes the `Direction`
+/// through memory, and the kernel's vector reloads of it stall on store forwarding).
 #[inline(never)]
-fn homogeneous_banded<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
-    match const { N.isqrt().div_ceil(4) } {
-        2 if Banded::<N>::FITS => basis_banded::<T, N, 2, true>(x, y, z, out),
-        3 if Banded::<N>::FITS => basis_banded::<T, N, 3, true>(x, y, z, out),
-        _ => return basis(x, y, z, out),
-    }
+fn homogeneous_banded<T: Real, const N: usize, const C: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
+    basis_banded::<T, N, C, true>(x, y, z, out);
     if let Some(o) = out.first_chunk_mut::<4>() {
         crate::generated::eval::basis_l1(x, y, z, o);
     }
 }
 
-/// [`basis_banded`] (without `HOM`) with `C4 = ⌈(L+1)/4⌉` chunks of 4, or for `f32` with
-/// `L ≤ 24` on x86-64 with AVX2 (checked at run time, see `cpu.rs`) the copy of `avx2.rs` with
-/// `C8 = ⌈(L+1)/8⌉` chunks of 8: the same bits in about half the time (see there).
+/// [`basis_banded`] with `C4 = ⌈(L+1)/4⌉` chunks of 4, or for `f32` with `L ≤ 24` on x86-64
+/// with AVX2 (checked at run time, see `cpu.rs`) the copy of `avx2.rs` with `C8 = ⌈(L+1)/8⌉`
+/// chunks of 8: the same bits in about half the time (see there; with `HOM`, bands `l ≥ 2`
+/// only, and their bits wherever `x² + y² + z²` is finite).
 ///
 /// The check is one relaxed load of a cached flag per call, and the arguments stay scalars in
 /// registers (a `cpu::Kernel` value would pass through memory, and the kernel's first vector
 /// loads of it would wait on store forwarding).
 #[inline(always)]
-fn banded<T: Real, const N: usize, const C4: usize, const C8: usize>(
+fn banded<T: Real, const N: usize, const C4: usize, const C8: usize, const HOM: bool>(
     x: T,
     y: T,
     z: T,
@@ -381,12 +359,16 @@ fn banded<T: Real, const N: usize, const C4: usize, const C8: usize>(
             // found on this processor, with the operating system saving its registers.
             #[allow(unsafe_code)]
             unsafe {
-                avx2::basis::<N, C8>(f(x), f(y), f(z), o);
+                avx2::basis::<N, C8, HOM>(f(x), f(y), f(z), o);
             }
             return;
         }
     }
-    basis_banded::<T, N, C4, false>(x, y, z, out)
+    if HOM {
+        homogeneous_banded::<T, N, C4>(x, y, z, out);
+    } else {
+        basis_banded::<T, N, C4, false>(x, y, z, out);
+    }
 }
 
 /// The two previous rows of [`basis_banded`] (slot `l mod 2` holds row `l`) and the chunks of
