@@ -273,11 +273,12 @@ const fn column3<const N: usize>(t: &[[f64; 3]; N], c: usize) -> [f64; N] {
 ///
 /// On x86-64 with AVX2, in `f32` for `L ≤ 24`, the bands run in the 8-column copy of
 /// `avx2.rs` instead (see [`banded`]): the same bits, and on the Zen 5 host of the README
-/// 0.25–0.56× the time of this code at `L = 9 … 24` (alternating windows in one process), and
-/// by criterion (fastest and median of six runs, 8df6f8f) 2.59 and 2.59× the floor at `L = 12`,
-/// 1.88 and 1.89× at `16`, 1.41 and 1.49× at `24`.
+/// 0.25–0.56× the time of this code at `L = 9 … 24` (alternating windows in one process; its
+/// whole-register stores since took 0.79–0.90× of that), and by criterion (fastest and median
+/// of 24 runs, 351d22a) 2.08 and 2.04× the floor at `L = 12`, 2.14 and 1.92× at `16`, 1.68 and
+/// 1.30× at `24`.
 ///
-/// Never inlined, for the reason given at [`basis_homogeneous`].
+/// Never inlined, for the reason given at [`homogeneous_banded`].
 #[inline(never)]
 pub(crate) fn basis<T: Real, const N: usize>(x: T, y: T, z: T, out: &mut [T; N]) {
     macro_rules! by_chunks {

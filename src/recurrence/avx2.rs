@@ -387,12 +387,19 @@ mod tests {
             }
         }
         let mut got = [2.0f32; N];
-        // SAFETY: AVX2 is present (the callers assert it).
+        // SAFETY: AVX2 is present (the callers assert it with `need_avx2`).
         #[allow(unsafe_code)]
         unsafe {
             super::basis::<N, C8, HOM>(x, y, z, &mut got);
         }
         (want, got)
+    }
+
+    fn need_avx2() {
+        assert!(
+            std::is_x86_feature_detected!("avx2"),
+            "this test compares the AVX2 copy with the generic code; run it on an AVX2 machine"
+        );
     }
 
     fn same_bits<const N: usize>(d: [f32; 3], (want, got): ([f32; N], [f32; N])) {
@@ -408,10 +415,7 @@ mod tests {
     }
 
     fn check<const N: usize, const C4: usize, const C8: usize>() {
-        assert!(
-            std::is_x86_feature_detected!("avx2"),
-            "this test compares the AVX2 copy with the generic code; run it on an AVX2 machine"
-        );
+        need_avx2();
         let (finite, not_finite) = directions();
         for d in finite.into_iter().chain(not_finite) {
             same_bits(d, both::<N, C4, C8, false>(d));
@@ -421,10 +425,7 @@ mod tests {
     /// With `HOM`: the same bits wherever `x² + y² + z²` is finite, and NaN in every band
     /// `l ≥ 2` in both where it is not (bands 0 and 1 are `basis_l1`'s in both).
     fn check_homogeneous<const N: usize, const C4: usize, const C8: usize>() {
-        assert!(
-            std::is_x86_feature_detected!("avx2"),
-            "this test compares the AVX2 copy with the generic code; run it on an AVX2 machine"
-        );
+        need_avx2();
         let (finite, not_finite) = directions();
         for d in finite {
             same_bits(d, both::<N, C4, C8, true>(d));
@@ -469,7 +470,7 @@ mod tests {
     }
 
     /// The band limits `basis_homogeneous` serves (`L = 5 … 8`; at `L = 8` the second chunk's
-    /// first band), and `L = 9, 10` for its second band and the `A·z − p` of a later chunk.
+    /// first band), and `L = 9, 10` for that chunk's second and third bands.
     #[test]
     fn the_homogeneous_avx2_copy_matches_the_generic_code_where_the_norm_is_finite() {
         check_homogeneous::<{ crate::coeff_count(5) }, 2, 1>();
