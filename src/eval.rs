@@ -14,10 +14,10 @@ use crate::{recurrence, Direction, Real, Sh};
 /// x86-64 at `L = 4` the same polynomials by an SSE kernel that builds the outputs four a
 /// register in their own order (`eval/sse.rs`; 0.66–0.69× the generated code's time), and in
 /// `f32` on targets with 4-lane vectors, from `L = 5`, by the banded recurrence below with its
-/// `Q̄_{l−2}` term carried on `x² + y² + z²` (on x86-64 processors with AVX2, by the 8-column
-/// copy of the recurrence named below, picked at run time: the same bits wherever `x² + y² + z²` is finite, in about
-/// 0.8× the time); larger `L` run the recurrence as a loop over a
-/// table computed at compile time for that `L`, each band one vector step over `m` (in `f32`
+/// `Q̄_{l−2}` term carried on `x² + y² + z²` (on x86-64 processors with AVX2 by the 8-column
+/// copy named below, picked at run time: the same bits wherever `x² + y² + z²` is finite, in
+/// about 0.8× the time); larger `L` run the recurrence as a loop over a table computed at
+/// compile time for that `L`, each band one vector step over `m` (in `f32`
 /// on x86-64 processors with AVX2, for `9 ≤ L ≤ 24`, a copy written for 8-column registers,
 /// picked at run time: the same bits in about half the time). Values at the poles are exact
 /// zeros for every `m ≠ 0`.

@@ -333,8 +333,9 @@ fn homogeneous_banded<T: Real, const N: usize, const C: usize>(x: T, y: T, z: T,
 
 /// [`basis_banded`] with `C4 = ⌈(L+1)/4⌉` chunks of 4, or for `f32` with `L ≤ 24` on x86-64
 /// with AVX2 (checked at run time, see `cpu.rs`) the copy of `avx2.rs` with `C8 = ⌈(L+1)/8⌉`
-/// chunks of 8: the same bits in about half the time (see there; with `HOM`, bands `l ≥ 2`
-/// only, and their bits wherever `x² + y² + z²` is finite).
+/// chunks of 8: the same bits in about half the time (see there; with `HOM`, wherever
+/// `x² + y² + z²` is finite, in about 0.8× the time, and bands 0 and 1 from `basis_l1` in
+/// both).
 ///
 /// The check is one relaxed load of a cached flag per call, and the arguments stay scalars in
 /// registers (a `cpu::Kernel` value would pass through memory, and the kernel's first vector

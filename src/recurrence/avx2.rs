@@ -154,9 +154,9 @@ pub(super) fn basis<const N: usize, const C: usize, const HOM: bool>(
         }
     }
     let zv = _mm256_set1_ps(z);
-    // `w = z² + (x² + y²)` (the generic code's `w`; `1` without `HOM`, where `B·1` is `B`),
-    // `p = w − w` (`+0`, or NaN where `w` is not finite) and `0` with the sign of `z` in all
-    // lanes but the first (see the module docs).
+    // For `HOM` only (without it the generic code's `w` is 1, `B·1` is `B`, and `bw` returns
+    // `B`): `w = z² + (x² + y²)`, `p = w − w` (`+0`, or NaN where `w` is not finite) and `0`
+    // with the sign of `z` in all lanes but the first (see the module docs).
     let wv = _mm256_set1_ps(z * z + (x * x + y * y));
     let p = _mm256_sub_ps(wv, wv);
     let signs = _mm256_and_ps(
@@ -235,7 +235,7 @@ pub(super) fn basis<const N: usize, const C: usize, const HOM: bool>(
             } else {
                 q
             };
-            // With `HOM`, bands 0 and 1 are the caller's.
+            // With `HOM`, bands 0 and 1 are `basis_l1`'s (written above).
             if HOM && $l < 2 {
                 if let Some(q2) = cur.get_mut(last) {
                     *q2 = q;
