@@ -17,10 +17,10 @@ use crate::{recurrence, Direction, Real, Sh};
 /// `Q̄_{l−2}` term carried on `x² + y² + z²` (on x86-64 processors with AVX2 by the 8-column
 /// copy named below, picked at run time: the same bits wherever `x² + y² + z²` is finite, in
 /// about 0.8× the time); larger `L` run the recurrence as a loop over a table computed at
-/// compile time for that `L`, each band one vector step over `m` (in `f32`
-/// on x86-64 processors with AVX2, for `9 ≤ L ≤ 24`, a copy written for 8-column registers,
-/// picked at run time: the same bits in about half the time). Values at the poles are exact
-/// zeros for every `m ≠ 0`.
+/// compile time for that `L`, each band one vector step over `m` (in `f32` on x86-64
+/// processors with AVX2, for `9 ≤ L ≤ 24`, a copy written for 8-column registers, picked at
+/// run time: the same bits in about half the time). Values at the poles are exact zeros for
+/// every `m ≠ 0`.
 ///
 /// Accuracy (tested against an independent 60-digit reference at the exact input): at most
 /// `ε·(l+1)²·√((2l+1)/4π)` per band for every supported `l`, and in absolute terms ≤ 2e-13 in

@@ -164,14 +164,14 @@ impl<T: Real, const N: usize> Sh<T, N> {
 
     /// The inner product `⟨f, g⟩ = ∫ f g dω = Σ_i a_i b_i`.
     ///
-    /// On targets with SIMD floats (x86-64, AArch64, WASM-SIMD) summed in 8 interleaved
-    /// partial sums (`i mod 8`, two or one vector registers) added pairwise at the end: 8
-    /// chains of `⌈N/8⌉` additions instead of one of `N`, so the sum runs at the adders'
-    /// throughput rather than their latency (`Sh::eval` in f32 on x86-64: 0.52–0.77× the time at
-    /// `L = 4 … 16`; no bounds check is left in the loop), with rounding error at most `(⌈N/8⌉ + 3)·ε·Σ|a_i b_i|` (one chain:
-    /// `(N − 1)·ε·Σ|a_i b_i|`). Elsewhere (Cortex-M, RISC-V: one lane per instruction, and an
-    /// in-order adder whose result is ready the next cycle) in one chain, which there is the
-    /// shortest code.
+    /// On targets with SIMD floats (x86-64, AArch64, WASM-SIMD) summed in 8 interleaved partial
+    /// sums (`i mod 8`, two or one vector registers) added pairwise at the end: 8 chains of
+    /// `⌈N/8⌉` additions instead of one of `N`, so the sum runs at the adders' throughput
+    /// rather than their latency (`Sh::eval` in f32 on x86-64: 0.52–0.77× the time at
+    /// `L = 4 … 16`; no bounds check is left in the loop), with rounding error at most
+    /// `(⌈N/8⌉ + 3)·ε·Σ|a_i b_i|` (one chain: `(N − 1)·ε·Σ|a_i b_i|`). Elsewhere (Cortex-M,
+    /// RISC-V: one lane per instruction, and an in-order adder whose result is ready the next
+    /// cycle) in one chain, which there is the shortest code.
     #[inline]
     pub fn dot(&self, other: &Self) -> T {
         const W: usize = 8;
