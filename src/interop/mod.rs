@@ -4,7 +4,7 @@
 //! |---|---|
 //! | `glam` | [`Direction`](crate::Direction) ⇄ `Vec3`/`DVec3`; [`Rotation`](crate::Rotation) ⇄ `Quat`/`DQuat`, `Mat3`/`DMat3` |
 //! | `mint` | [`Direction`](crate::Direction) ⇄ `Vector3`; [`Rotation`](crate::Rotation) ⇄ `RowMatrix3`/`ColumnMatrix3`, ← `Quaternion` |
-//! | `bytemuck` | `Pod`/`Zeroable` for [`Sh`](crate::Sh) and [`GpuShRgb`](crate::GpuShRgb) |
+//! | `bytemuck` | `Pod`/`Zeroable` for [`Sh`](crate::Sh) and `GpuShRgb` |
 //! | `serde` | `Serialize`/`Deserialize` for [`Sh`](crate::Sh), [`Direction`](crate::Direction), [`Rotation`](crate::Rotation), [`Complex`](crate::Complex), [`ComplexSh`](crate::ComplexSh) |
 //!
 //! The `f64` forms (`DVec3`, `DQuat`, `DMat3`, `f64` mint types) need the `libm` backend, like `f64`

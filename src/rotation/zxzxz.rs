@@ -138,7 +138,7 @@ pub(super) const fn factors(m: usize) -> (usize, usize) {
 
 /// `(cos mθ, sin mθ)` at index `m − 1` for `m = 1..=min(L, MAX_ZX_L)` (the rest zero), by
 /// complex powers of `e^{iθ}` ([`factors`]): rounding grows like `m·ε`, as in
-/// [`Rotation::rotate_z_cos_sin`].
+/// [`Rotation::rotate_z_cos_sin`](crate::Rotation::rotate_z_cos_sin).
 #[derive(Clone, Copy)]
 pub(super) struct Powers<T> {
     pub(super) c: [T; MAX_ZX_L],
