@@ -224,7 +224,7 @@ impl<const NEWTON: u32> Math<f64> for Micromath<NEWTON> {
 pub type DefaultMath = Libm;
 /// The `f32` backend used by the shorthand APIs: [`Libm`] when the `libm` feature is on,
 /// otherwise `Micromath` with its default two Newton steps. Generic code names it
-/// [`Real::DefaultMath`](crate::Real::DefaultMath).
+/// [`Real::DefaultMath`].
 #[cfg(all(feature = "micromath", not(feature = "libm")))]
 pub type DefaultMath = Micromath;
 
