@@ -331,7 +331,7 @@ mod tests {
     extern crate std;
     use std::vec::Vec;
 
-    use crate::recurrence::basis_banded;
+    use crate::recurrence::{basis_banded, homogeneous_banded};
 
     /// Unit vectors (none with a zero component), vectors off the sphere by a few percent, the
     /// poles and the equator with either sign of zero, subnormal, tiny and huge components
@@ -374,17 +374,16 @@ mod tests {
         (finite, not_finite)
     }
 
-    /// The generic code (with `HOM`, as `basis_homogeneous` completes it: bands 0 and 1 from
-    /// `basis_l1`) and the AVX2 copy at `d`.
+    /// The generic code (with `HOM`, the path `basis_homogeneous` takes without AVX2: bands 0
+    /// and 1 from `basis_l1`) and the AVX2 copy at `d`.
     fn both<const N: usize, const C4: usize, const C8: usize, const HOM: bool>(
         [x, y, z]: [f32; 3],
     ) -> ([f32; N], [f32; N]) {
         let mut want = [1.0f32; N];
-        basis_banded::<f32, N, C4, HOM>(x, y, z, &mut want);
         if HOM {
-            if let Some(o) = want.first_chunk_mut::<4>() {
-                crate::generated::eval::basis_l1(x, y, z, o);
-            }
+            homogeneous_banded::<f32, N, C4>(x, y, z, &mut want);
+        } else {
+            basis_banded::<f32, N, C4, false>(x, y, z, &mut want);
         }
         let mut got = [2.0f32; N];
         // SAFETY: AVX2 is present (the callers assert it with `need_avx2`).
