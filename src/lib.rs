@@ -115,6 +115,11 @@
 //! * `glam`, `mint`, `bytemuck`, `serde`: interop with engines, GPU uploads and serialisation
 //!   (directions, rotations, coefficient arrays; `GpuShRgb`, under `bytemuck`, documents the
 //!   std140/std430 layout of an RGB set).
+//!
+// The crate docs link `Libm`, which exists only with the `libm` feature; without it the link
+// goes to the feature list, so that every feature combination documents cleanly.
+#![cfg_attr(feature = "libm", doc = "[`Libm`]: crate::Libm")]
+#![cfg_attr(not(feature = "libm"), doc = "[`Libm`]: crate#features")]
 #![no_std]
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
