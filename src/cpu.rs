@@ -12,7 +12,7 @@
 //!   half the generic code's time; `recurrence.rs` asks [`x86::avx2`] itself, to keep the
 //!   direction's components in registers. (One direction at `L ≤ 8` gained nothing, from either:
 //!   at `L = 4` an isolated call gains 3–4 % at best (detection out of line, a tail jump to the
-//!   copy), while callers that read the basis at once lose more (`Sh::eval` 7–13 %, a
+//!   copy), while callers that read the basis at once lose more (`Sh::eval` 7–14 %, a
 //!   one-channel accumulator 22–26 %), because the copy cannot be inlined into them; at
 //!   `L = 5 … 8` the unrolled 4-column code is no slower than the 8-column one.)
 //!
