@@ -8,11 +8,8 @@ use crate::{Error, Math, Real};
 /// `φ` the azimuth from `+x` towards `+y`, so `(x, y, z) = (sin θ cos φ, sin θ sin φ, cos θ)`.
 ///
 /// The checked constructors guarantee finite components with `x² + y² + z²` equal to 1 up to the
-/// rounding of the backend's square root (a few ulp with [`Libm`]). Everything the kernel
+/// rounding of the backend's square root (a few ulp with `Libm`). Everything the kernel
 /// computes from a `Direction` is finite.
-///
-#[cfg_attr(feature = "libm", doc = "[`Libm`]: crate::Libm")]
-#[cfg_attr(not(feature = "libm"), doc = "[`Libm`]: crate#features")]
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Direction<T> {

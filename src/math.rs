@@ -7,7 +7,7 @@
 //!
 //! | backend | feature | precision | types |
 //! |---|---|---|---|
-//! | [`Libm`] | `libm` (default) | correctly rounded `sqrt`, ≤ 1 ulp elsewhere | `f32`, `f64` |
+//! | `Libm` | `libm` (default) | correctly rounded `sqrt`, ≤ 1 ulp elsewhere | `f32`, `f64` |
 //! | `Micromath<NEWTON>` | `micromath` | `sqrt`/`inv_sqrt`: about 5 % raw, each Newton step squares the error; `sin`/`cos` ≈ 2e-3 | `f32` (its `f64` delegates to libm) |
 //!
 //! Both can be enabled at once and used side by side in one binary: every function that needs
@@ -15,9 +15,6 @@
 //! for the shorthand forms. The backends call their crates' functions explicitly (never the
 //! `F32Ext` methods, which `std` would silently shadow), so precision never depends on what
 //! else is linked.
-//!
-#![cfg_attr(feature = "libm", doc = "[`Libm`]: Libm")]
-#![cfg_attr(not(feature = "libm"), doc = "[`Libm`]: crate#features")]
 
 #[cfg(not(any(feature = "libm", feature = "micromath")))]
 compile_error!("shkernel needs a math backend: enable the `libm` feature (default) or `micromath`");
@@ -225,8 +222,8 @@ impl<const NEWTON: u32> Math<f64> for Micromath<NEWTON> {
 /// [`Real::DefaultMath`].
 #[cfg(feature = "libm")]
 pub type DefaultMath = Libm;
-/// The `f32` backend used by the shorthand APIs: [`Libm`](crate#features) when the `libm`
-/// feature is on, otherwise `Micromath` with its default two Newton steps. Generic code names it
+/// The `f32` backend used by the shorthand APIs: `Libm` when the `libm` feature is on,
+/// otherwise `Micromath` with its default two Newton steps. Generic code names it
 /// [`Real::DefaultMath`].
 #[cfg(all(feature = "micromath", not(feature = "libm")))]
 pub type DefaultMath = Micromath;

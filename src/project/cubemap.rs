@@ -126,12 +126,9 @@ fn centre<T: Real>(k: usize, n: usize) -> T {
 /// of order 1 to get one of order `1/n²`, losing `log₂ n²` bits (≈ 1e-2 relative in `f32` at
 /// `n = 512`). The texel weights of a face sum to `4π/6` up to that rounding.
 ///
-/// The precision is that of the backend's `atan2` and `sqrt`: a few ulp with [`Libm`].
+/// The precision is that of the backend's `atan2` and `sqrt`: a few ulp with `Libm`.
 /// `Micromath`'s `atan2` has an *absolute* error of about 2e-3 rad, larger than a texel's solid
 /// angle beyond `n ≈ 32` (measured: weights 6 % off at 64²), so project cube maps with `Libm`.
-///
-#[cfg_attr(feature = "libm", doc = "[`Libm`]: crate::Libm")]
-#[cfg_attr(not(feature = "libm"), doc = "[`Libm`]: crate#features")]
 pub fn texel_solid_angle<T: Real, M: Math<T>>(i: usize, j: usize, n: usize) -> T {
     let (x0, x1) = (edge::<T>(i, n), edge::<T>(i + 1, n));
     let (y0, y1) = (edge::<T>(j, n), edge::<T>(j + 1, n));

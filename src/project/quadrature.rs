@@ -25,12 +25,9 @@ pub const MAX_QUADRATURE_DEGREE: usize = 4 * 64;
 /// `cos(π(k + 3/4)/(l + 3/2))` (Tricomi), in `f64` whatever `T` (correctly rounded `f32`
 /// rules); nodes are computed for one hemisphere and mirrored so the rule is exactly symmetric.
 /// The azimuths and directions use the backend's `sin_cos` and `sqrt`: exactness to rounding
-/// needs an accurate backend ([`Libm`]); with `Micromath` (`sin`/`cos` ≈ 2e-3) projected
+/// needs an accurate backend (`Libm`); with `Micromath` (`sin`/`cos` ≈ 2e-3) projected
 /// coefficients are off by about 1e-3 (measured at `L = 8`). Cost `O(l²)` per ring, negligible
 /// against the `(2l+1)·N` work of projecting it.
-///
-#[cfg_attr(feature = "libm", doc = "[`Libm`]: crate::Libm")]
-#[cfg_attr(not(feature = "libm"), doc = "[`Libm`]: crate#features")]
 #[derive(Debug)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct GaussLegendre<T, M = DefaultMath> {
